@@ -94,6 +94,27 @@ impl DriveParams {
         ]
     }
 
+    /// Branch of mesh `mesh` (0 or 1) alone: event location bisects only on
+    /// the meshes whose branch changed over a step.
+    #[inline]
+    pub fn branch_of(&self, mesh: usize, y: &State) -> Branch {
+        let rb = &self.base_radius;
+        let (pos, delta) = if mesh == 0 {
+            (
+                self.meshes[0].map.position_offset(y[0], y[1]),
+                rb[0] * y[1] - rb[1] * y[2] + y[10] - y[11],
+            )
+        } else {
+            (
+                self.meshes[1]
+                    .map
+                    .position_offset(y[0] / self.ratios[0], y[3]),
+                rb[2] * y[3] - rb[3] * y[4] + y[12] - y[13],
+            )
+        };
+        self.meshes[mesh].branch(pos, delta)
+    }
+
     /// The derivative `dy` of state `y` under `inputs`; allocation-free.
     #[inline]
     pub fn derivative(&self, y: &State, inputs: &Inputs, dy: &mut State) -> Observation {

@@ -112,3 +112,31 @@ fn jacobian_matches_finite_differences_inside_a_branch() {
         }
     }
 }
+
+#[test]
+fn positions_depend_only_on_rates_in_every_drive_mode() {
+    // The fast integrator eliminates the positions from its linear systems,
+    // which needs d(position')/d(position) = 0: check it for each drive law.
+    let drives = [
+        "drive={kind=\"speed_servo\",speed_rev_s=0.005}",
+        "drive={kind=\"torque\",torque_nm=0.001}",
+        "drive={kind=\"prescribed_motion\",speed_rev_s=0.005}",
+    ];
+    let positions: Vec<usize> = (0..14).chain([28]).collect();
+    for drive in drives {
+        let p = params("paper-baseline", &[&[drive]]);
+        let y = p.initial_state(0.3, p.omega_ref, 0.0);
+        let inputs = Inputs {
+            motor_torque: 0.001,
+            load_torque: 0.0,
+            omega_ref: p.omega_ref,
+        };
+        let mut jac: Matrix = [0.0; STATES * STATES];
+        p.jacobian(&y, &inputs, &mut jac);
+        for &r in &positions {
+            for &c in &positions {
+                assert_eq!(jac[r * STATES + c], 0.0, "{drive}: ({r}, {c})");
+            }
+        }
+    }
+}

@@ -141,10 +141,16 @@ impl Track {
         if end == self.branches {
             return None;
         }
+        // Only the meshes that end on another branch are watched: a mesh that
+        // left its branch and came back within the step is not an event at the
+        // end-of-step check either.
+        let changed = [0, 1].map(|m| end[m] != self.branches[m]);
+        let unchanged =
+            |y: &State| (0..2).all(|m| !changed[m] || params.branch_of(m, y) == self.branches[m]);
         let (mut lo, mut hi) = (0.0, 1.0);
         while (hi - lo) * h > EVENT_RESOLUTION {
             let mid = 0.5 * (lo + hi);
-            if params.branches(&interpolate(mid)) == self.branches {
+            if unchanged(&interpolate(mid)) {
                 lo = mid;
             } else {
                 hi = mid;

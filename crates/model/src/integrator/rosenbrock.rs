@@ -7,7 +7,7 @@
 //! shaft and mesh frequencies (1 to 60 Hz here) and the ringing after a contact
 //! change is damped within tens of microseconds. A linearly implicit method
 //! steps over those modes (L-stability damps them instead of amplifying them),
-//! costs two right-hand sides and two triangular solves per step, and, being a
+//! costs two right-hand sides and two linear solves per step, and, being a
 //! W-method, stays second order when the Jacobian is reused for a few steps.
 //!
 //! With `W = I - gamma h J`, `gamma = 1 + 1/sqrt(2)`:
@@ -30,64 +30,101 @@ use crate::mesh::Branch;
 use crate::params::DriveParams;
 use crate::system::{Inputs, Matrix, STATES, State};
 
-/// Largest step (s): 100 steps per millisecond of output, 180 per mesh period of
-/// pair 1 at the nominal speed.
-pub const MAX_STEP: f64 = 5e-5;
+/// Largest step (s): 10 steps per millisecond of output, 90 per mesh period of
+/// pair 1 at the nominal speed. Measured against the reference (BENCHMARKS.md):
+/// 2e-4 moves the paper-optimized LTE RMS by 6 %, 1e-4 by under 0.1 %.
+pub const MAX_STEP: f64 = 1e-4;
 /// Step while the drive rings after a tooth pair touches or leaves a flank (s):
 /// resolving the impact keeps its restitution, which L-stable coarse steps
 /// would damp to a fully plastic one and so change the rattling that follows.
-pub const FINE_STEP: f64 = 2.5e-6;
+/// 5 us resolves pair 1's contact mode; 10 us moved the paper-optimized LTE
+/// peak-to-peak by 5 %, 5 us and 2.5 us agree with the reference within 0.5 %.
+pub const FINE_STEP: f64 = 5e-6;
 /// How long fine steps follow such a change (s): a few decay times of the
 /// contact modes (mesh zeta 0.07 at 7-90 kHz).
-pub const RING_TIME: f64 = 2e-4;
+pub const RING_TIME: f64 = 1e-4;
 /// Steps after which the Jacobian is refreshed even without a branch change
 /// (the mesh stiffness drifts with the mesh position).
 const JACOBIAN_AGE: u32 = 8;
 const GAMMA: f64 = 1.0 + std::f64::consts::FRAC_1_SQRT_2;
 
-/// States coupled through the meshes: all but the bearing translations across
-/// the lines of action and their rates, which nothing forces (no tooth friction)
-/// and which form four independent 2 x 2 blocks of the iteration matrix.
-const COUPLED: [usize; 21] = [
-    0, 1, 2, 3, 4, 5, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 24, 25, 26, 27, 28,
-];
+/// Position-like states coupled through the meshes (the servo integral is one:
+/// its derivative is a rate), and their rates. Left out are the bearing
+/// translations across the lines of action, which nothing forces (no tooth
+/// friction) and which form four independent 2 x 2 blocks of the iteration
+/// matrix.
+const POSITIONS: [usize; 11] = [0, 1, 2, 3, 4, 5, 10, 11, 12, 13, 28];
+const RATES: [usize; 10] = [14, 15, 16, 17, 18, 19, 24, 25, 26, 27];
 /// (position, rate) of each cross-LOA bearing translation.
 const ACROSS: [(usize, usize); 4] = [(6, 20), (7, 21), (8, 22), (9, 23)];
-/// The coupled block of W, factorised.
-type Block = [[f64; COUPLED.len()]; COUPLED.len()];
+const NP: usize = POSITIONS.len();
+const NV: usize = RATES.len();
 
-/// W = I - gamma h J for one step length: the LU of its coupled block
-/// (column-major, inverted diagonal) with pivots, and the inverses of the four
-/// cross-LOA 2 x 2 blocks (row-major).
+/// W = I - gamma h J for one step length, reduced to the rates.
+///
+/// The coupled block of W is `[[I, -gh S], [-gh K, I - gh C]]` (`gh = gamma
+/// h`; `S`, `K`, `C` the Jacobian's rate-to-position, position-to-rate and
+/// rate-to-rate blocks; positions never depend on positions). Eliminating the
+/// positions leaves `(I - gh C - gh^2 K S) x_v = b_v + gh K b_p` and then
+/// `x_p = b_p + gh S x_v`: a 10 x 10 factorisation instead of 21 x 21, and
+/// solves that are mostly vectorised matrix-vector products.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 struct Factorization {
     /// Step length (s); `None` when empty (not NaN: the state goes through
     /// serde formats that have no NaN).
     h: Option<f64>,
-    lu: Block,
-    pivot: [usize; COUPLED.len()],
+    /// LU of the reduced rate matrix (column-major, inverted diagonal) and pivots.
+    lu: [[f64; NV]; NV],
+    pivot: [usize; NV],
+    /// `gh K` by columns (one per position) and `gh S` by columns (one per rate).
+    gh_k: [[f64; NV]; NP],
+    gh_s: [[f64; NP]; NV],
+    /// Inverses of the four cross-LOA 2 x 2 blocks (row-major).
     across: [[f64; 4]; ACROSS.len()],
 }
 
 impl Factorization {
     const EMPTY: Self = Self {
         h: None,
-        lu: [[0.0; COUPLED.len()]; COUPLED.len()],
-        pivot: [0; COUPLED.len()],
+        lu: [[0.0; NV]; NV],
+        pivot: [0; NV],
+        gh_k: [[0.0; NV]; NP],
+        gh_s: [[0.0; NP]; NV],
         across: [[0.0; 4]; ACROSS.len()],
     };
 
     /// W for step `h` from the row-major Jacobian `jacobian` (`t` for errors).
     fn new(jacobian: &[f64], h: f64, t: f64) -> Result<Self, IntegrationError> {
-        let w = |r: usize, c: usize| {
-            -GAMMA * h * jacobian[r * STATES + c] + if r == c { 1.0 } else { 0.0 }
-        };
-        let mut block: Block =
-            std::array::from_fn(|r| std::array::from_fn(|c| w(COUPLED[r], COUPLED[c])));
-        let mut pivot = [0usize; COUPLED.len()];
-        if !factor(&mut block, &mut pivot) {
+        let gh = GAMMA * h;
+        let jac = |r: usize, c: usize| jacobian[r * STATES + c];
+        debug_assert!(
+            POSITIONS
+                .iter()
+                .all(|&r| POSITIONS.iter().all(|&c| jac(r, c) == 0.0)),
+            "positions depend only on rates"
+        );
+        let gh_k: [[f64; NV]; NP] =
+            std::array::from_fn(|p| std::array::from_fn(|v| gh * jac(RATES[v], POSITIONS[p])));
+        let gh_s: [[f64; NP]; NV] =
+            std::array::from_fn(|v| std::array::from_fn(|p| gh * jac(POSITIONS[p], RATES[v])));
+        let mut reduced: [[f64; NV]; NV] = std::array::from_fn(|r| {
+            std::array::from_fn(|c| f64::from(u8::from(r == c)) - gh * jac(RATES[r], RATES[c]))
+        });
+        // Minus gh K gh S; S holds little more than the kinematic ones.
+        for (c, s_column) in gh_s.iter().enumerate() {
+            for (k_column, &s) in gh_k.iter().zip(s_column) {
+                if s != 0.0 {
+                    for (row, k) in reduced.iter_mut().zip(k_column) {
+                        row[c] -= k * s;
+                    }
+                }
+            }
+        }
+        let mut pivot = [0usize; NV];
+        if !factor(&mut reduced, &mut pivot) {
             return Err(IntegrationError::Singular { t });
         }
+        let w = |r: usize, c: usize| -gh * jac(r, c) + f64::from(u8::from(r == c));
         let mut across = [[0.0; 4]; ACROSS.len()];
         for (inverse, &(x, v)) in across.iter_mut().zip(&ACROSS) {
             let (a, b, c, d) = (w(x, x), w(x, v), w(v, x), w(v, v));
@@ -99,10 +136,41 @@ impl Factorization {
         }
         Ok(Self {
             h: Some(h),
-            lu: to_columns(&block),
+            lu: to_columns(&reduced),
             pivot,
+            gh_k,
+            gh_s,
             across,
         })
+    }
+
+    /// Solves W x = b in place.
+    fn solve(&self, b: &mut State) {
+        let b_p: [f64; NP] = std::array::from_fn(|i| b[POSITIONS[i]]);
+        let mut x_v: [f64; NV] = std::array::from_fn(|i| b[RATES[i]]);
+        for (column, &bp) in self.gh_k.iter().zip(&b_p) {
+            for (x, k) in x_v.iter_mut().zip(column) {
+                *x += k * bp;
+            }
+        }
+        solve(&self.lu, &self.pivot, &mut x_v);
+        let mut x_p = b_p;
+        for (column, &xv) in self.gh_s.iter().zip(&x_v) {
+            for (x, s) in x_p.iter_mut().zip(column) {
+                *x += s * xv;
+            }
+        }
+        for (&i, &x) in POSITIONS.iter().zip(&x_p) {
+            b[i] = x;
+        }
+        for (&i, &x) in RATES.iter().zip(&x_v) {
+            b[i] = x;
+        }
+        for (m, &(x, v)) in self.across.iter().zip(&ACROSS) {
+            let (bx, bv) = (b[x], b[v]);
+            b[x] = m[0] * bx + m[1] * bv;
+            b[v] = m[2] * bx + m[3] * bv;
+        }
     }
 }
 
@@ -185,21 +253,6 @@ impl Ros2 {
         Ok(())
     }
 
-    /// Solves W x = b in place, block by block.
-    fn solve(&self, b: &mut State) {
-        let mut coupled: [f64; COUPLED.len()] = std::array::from_fn(|i| b[COUPLED[i]]);
-        let f = &self.current;
-        solve(&f.lu, &f.pivot, &mut coupled);
-        for (i, &s) in COUPLED.iter().enumerate() {
-            b[s] = coupled[i];
-        }
-        for (m, &(x, v)) in f.across.iter().zip(&ACROSS) {
-            let (bx, bv) = (b[x], b[v]);
-            b[x] = m[0] * bx + m[1] * bv;
-            b[v] = m[2] * bx + m[3] * bv;
-        }
-    }
-
     /// One step of size `h`: (new state, f there, observation there).
     fn trial(
         &mut self,
@@ -208,7 +261,7 @@ impl Ros2 {
     ) -> Result<(State, State, crate::system::Observation), IntegrationError> {
         self.prepare(params, h)?;
         let mut k1 = self.f;
-        self.solve(&mut k1);
+        self.current.solve(&mut k1);
         let mut stage = [0.0; STATES];
         for i in 0..STATES {
             stage[i] = self.y[i] + h * k1[i];
@@ -218,7 +271,7 @@ impl Ros2 {
         for i in 0..STATES {
             k2[i] -= 2.0 * k1[i];
         }
-        self.solve(&mut k2);
+        self.current.solve(&mut k2);
         let mut y_new = [0.0; STATES];
         for i in 0..STATES {
             y_new[i] = self.y[i] + h * (1.5 * k1[i] + 0.5 * k2[i]);
