@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::integrator::dopri5::Dopri5;
 use crate::integrator::rosenbrock::Ros2;
 use crate::integrator::{IntegrationError, Stats};
-use crate::params::{Drive, DriveParams};
+use crate::params::DriveParams;
 use crate::system::{Inputs, Observation, RATES, STATES, State};
 
 /// Which integrator advances the simulation.
@@ -147,16 +147,22 @@ impl Simulation {
     /// A run of `params` starting at t = 0 in quasi-static equilibrium at the
     /// nominal speed, advanced by `integrator`.
     pub fn new(params: Arc<DriveParams>, integrator: IntegratorKind) -> Self {
-        let inputs = Inputs {
-            motor_torque: match params.drive {
-                Drive::Torque { torque } => torque,
-                _ => 0.0,
-            },
-            load_torque: 0.0,
-            omega_ref: params.omega_ref,
-        };
-        let y = params.initial_state(0.0, params.omega_ref, inputs.load_torque);
-        Self::from_state(params, 0.0, y, inputs, integrator)
+        let inputs = Inputs::nominal(&params);
+        Self::at_equilibrium(params, integrator, 0.0, inputs)
+    }
+
+    /// A run starting at time `t` in quasi-static equilibrium under `inputs`
+    /// (the external load torque among them), every body turning at
+    /// `inputs.omega_ref` (the motor angle is 0 at `t`). A co-simulation host
+    /// starts here with the inputs it set during initialisation.
+    pub fn at_equilibrium(
+        params: Arc<DriveParams>,
+        integrator: IntegratorKind,
+        t: f64,
+        inputs: Inputs,
+    ) -> Self {
+        let y = params.initial_state(0.0, inputs.omega_ref, inputs.load_torque);
+        Self::from_state(params, t, y, inputs, integrator)
     }
 
     /// A run from an arbitrary state `y` at time `t` (free vibration, tests).

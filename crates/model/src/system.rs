@@ -39,6 +39,21 @@ pub struct Inputs {
     pub omega_ref: f64,
 }
 
+impl Inputs {
+    /// The inputs a run of `params` holds unless told otherwise: the scenario's
+    /// motor torque (torque drive) or zero, no external load, the nominal speed.
+    pub fn nominal(params: &DriveParams) -> Self {
+        Self {
+            motor_torque: match params.drive {
+                Drive::Torque { torque } => torque,
+                _ => 0.0,
+            },
+            load_torque: 0.0,
+            omega_ref: params.omega_ref,
+        }
+    }
+}
+
 /// What the right-hand side computed besides the derivative.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Observation {

@@ -173,3 +173,47 @@ fn a_load_reversal_moves_both_meshes_to_the_back_flank() {
         "swing {swing:e}, static {expected:e}, backlash {backlash:e}"
     );
 }
+
+#[test]
+fn an_external_load_held_from_the_start_equals_the_same_constant_load() {
+    // A co-simulation host starts the drive in equilibrium under the load
+    // torque it supplies: that must be the run of the same constant load.
+    let constant = params("paper-baseline", &[]);
+    let external = params("paper-baseline", &[&["load.torque={kind=\"external\"}"]]);
+    let mut a = Simulation::new(constant, IntegratorKind::Fast);
+    let mut inputs = spurdyn_model::Inputs::nominal(&external);
+    inputs.load_torque = 0.05;
+    let mut b = Simulation::at_equilibrium(external, IntegratorKind::Fast, 0.0, inputs);
+    assert_eq!(a.sample(), b.sample());
+    let (la, lb) = (run_to(&mut a, 0.05, 1e-3), run_to(&mut b, 0.05, 1e-3));
+    assert_eq!(la, lb);
+    assert!(la.iter().any(|v| *v != la[0]), "the run must move");
+}
+
+#[test]
+fn a_run_may_start_at_any_time() {
+    // Time enters the equations nowhere: a run started at t0 is the run from 0
+    // shifted by t0. Not to round-off: the fast integrator's fine-step window
+    // ends at an absolute time, so where it ends relative to the step grid (one
+    // step more or less) moves with t0; that is a difference of the size of
+    // the local truncation error, measured at 5e-6 of the LTE after 20 ms. A
+    // start time that leaked into the equations, or a run that ignored t0,
+    // would be off by the whole signal.
+    let p = params("paper-baseline", &[]);
+    let inputs = spurdyn_model::Inputs::nominal(&p);
+    let mut a = Simulation::at_equilibrium(p.clone(), IntegratorKind::Fast, 0.0, inputs);
+    let mut b = Simulation::at_equilibrium(p, IntegratorKind::Fast, 0.5, inputs);
+    assert_eq!(b.time(), 0.5);
+    for k in 1..=20 {
+        let dt = k as f64 * 1e-3;
+        a.advance_to(dt).unwrap();
+        b.advance_to(0.5 + dt).unwrap();
+        let (sa, sb) = (a.sample(), b.sample());
+        assert!(
+            (sa.lte_rad - sb.lte_rad).abs() < 2e-5 * sa.lte_rad.abs(),
+            "{k}: {} vs {}",
+            sa.lte_rad,
+            sb.lte_rad
+        );
+    }
+}
