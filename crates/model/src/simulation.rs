@@ -41,9 +41,11 @@ impl IntegratorKind {
 }
 
 /// An integrator with its state (boxed: each carries several state vectors,
-/// the fast one also its Jacobian and factorisation).
+/// the fast one also its Jacobian and factorisation). Externally tagged (serde's
+/// default), so saved states also go through compact formats that do not
+/// describe themselves (the FMU's snapshots use postcard).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(rename_all = "snake_case")]
 pub enum Integrator {
     /// Dormand-Prince 5(4).
     Reference(Box<Dopri5>),
