@@ -202,6 +202,12 @@ impl Simulation {
         &self.params
     }
 
+    /// The parameters, shared: a new run of the same drive starts without
+    /// resolving them again.
+    pub fn shared_params(&self) -> Arc<DriveParams> {
+        Arc::clone(&self.params)
+    }
+
     /// Current time (s).
     pub fn time(&self) -> f64 {
         self.state.integrator.time()
