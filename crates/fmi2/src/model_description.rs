@@ -1,0 +1,316 @@
+//! modelDescription.xml, generated from the same tables the FMU runs on, so
+//! the description cannot drift from the binary.
+
+use std::io;
+use std::time::{SystemTime, UNIX_EPOCH};
+
+use quick_xml::Writer;
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+
+use crate::instance::check_tables;
+use crate::logger::Category;
+use crate::model::CoSimModel;
+use crate::units::Unit;
+use crate::variables::{Causality, Initial, Start, Variable};
+
+/// The `<CoSimulation>` capability flags: what this layer implements for
+/// every model (variable steps, FMU state get/set/serialize), and nothing
+/// else.
+pub const CO_SIMULATION_FLAGS: [(&str, &str); 10] = [
+    ("needsExecutionTool", "false"),
+    ("canHandleVariableCommunicationStepSize", "true"),
+    ("canInterpolateInputs", "false"),
+    ("maxOutputDerivativeOrder", "0"),
+    ("canRunAsynchronuously", "false"),
+    ("canBeInstantiatedOnlyOncePerProcess", "false"),
+    ("canNotUseMemoryManagementFunctions", "true"),
+    ("canGetAndSetFMUstate", "true"),
+    ("canSerializeFMUstate", "true"),
+    ("providesDirectionalDerivative", "false"),
+];
+
+/// `x` as `xs:double`, with the shortest representation that reads back to
+/// the same bits.
+pub fn xs_double(x: f64) -> String {
+    if x.is_nan() {
+        "NaN".into()
+    } else if x.is_infinite() {
+        if x > 0.0 { "INF".into() } else { "-INF".into() }
+    } else {
+        format!("{x:?}")
+    }
+}
+
+/// `t` as `xs:dateTime` in UTC with second resolution, e.g.
+/// `2026-12-13T08:00:00Z`.
+pub fn xs_datetime(t: SystemTime) -> String {
+    let secs: i64 = match t.duration_since(UNIX_EPOCH) {
+        Ok(d) => i64::try_from(d.as_secs()).unwrap_or(i64::MAX),
+        Err(e) => -i64::try_from(
+            e.duration()
+                .as_secs()
+                .saturating_add(u64::from(e.duration().subsec_nanos() > 0)),
+        )
+        .unwrap_or(i64::MAX),
+    };
+    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
+    // Civil date from days since 1970-01-01 (proleptic Gregorian calendar).
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z",
+        rem / 3600,
+        rem % 3600 / 60,
+        rem % 60
+    )
+}
+
+type Attrs = Vec<(&'static str, String)>;
+
+fn attrs(pairs: &[(&'static str, &str)]) -> Attrs {
+    pairs
+        .iter()
+        .filter(|(_, v)| !v.is_empty())
+        .map(|&(k, v)| (k, v.to_owned()))
+        .collect()
+}
+
+struct Xml(Writer<Vec<u8>>);
+
+impl Xml {
+    fn start(name: &str, attributes: &Attrs) -> BytesStart<'static> {
+        let mut e = BytesStart::new(name.to_owned());
+        for (k, v) in attributes {
+            e.push_attribute((*k, v.as_str()));
+        }
+        e
+    }
+
+    fn empty(&mut self, name: &str, attributes: &Attrs) -> io::Result<()> {
+        self.0
+            .write_event(Event::Empty(Self::start(name, attributes)))
+    }
+
+    fn parent(
+        &mut self,
+        name: &str,
+        attributes: &Attrs,
+        children: impl FnOnce(&mut Self) -> io::Result<()>,
+    ) -> io::Result<()> {
+        self.0
+            .write_event(Event::Start(Self::start(name, attributes)))?;
+        children(self)?;
+        self.0
+            .write_event(Event::End(BytesEnd::new(name.to_owned())))
+    }
+}
+
+/// 1-based indices (into `<ModelVariables>`) of the variables matching `keep`.
+fn indices(table: &[Variable], keep: impl Fn(&Variable) -> bool) -> Vec<usize> {
+    table
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| keep(v))
+        .map(|(i, _)| i + 1)
+        .collect()
+}
+
+/// `<ModelStructure><Outputs>`: every output.
+pub fn output_indices(table: &[Variable]) -> Vec<usize> {
+    indices(table, |v| v.causality == Causality::Output)
+}
+
+/// `<ModelStructure><InitialUnknowns>`: outputs with initial approx or
+/// calculated, and all calculated parameters (a Co-Simulation FMU has no
+/// `<Derivatives>`, so no states or derivatives), ascending.
+pub fn initial_unknown_indices(table: &[Variable]) -> Vec<usize> {
+    indices(table, |v| {
+        (v.causality == Causality::Output
+            && matches!(v.initial, Some(Initial::Approx | Initial::Calculated)))
+            || v.causality == Causality::CalculatedParameter
+    })
+}
+
+fn start_text(start: Start) -> String {
+    match start {
+        Start::Real(x) => xs_double(x),
+        Start::Integer(i) => i.to_string(),
+        Start::Boolean(b) => b.to_string(),
+        Start::String(s) => s.to_owned(),
+    }
+}
+
+fn write_variable(xml: &mut Xml, v: &Variable) -> io::Result<()> {
+    let mut head = attrs(&[("name", v.name)]);
+    head.push(("valueReference", v.value_reference.to_string()));
+    head.extend(attrs(&[
+        ("description", v.description),
+        ("causality", v.causality.name()),
+        ("variability", v.variability.name()),
+    ]));
+    if let Some(initial) = v.initial {
+        head.push(("initial", initial.name().to_owned()));
+    }
+    let mut typed = attrs(&[
+        ("unit", v.unit.unwrap_or("")),
+        ("displayUnit", v.display_unit.unwrap_or("")),
+    ]);
+    if let Some(start) = v.start {
+        typed.push(("start", start_text(start)));
+    }
+    xml.parent("ScalarVariable", &head, |xml| {
+        xml.empty(v.var_type.name(), &typed)
+    })
+}
+
+fn write_unit(xml: &mut Xml, unit: &Unit) -> io::Result<()> {
+    xml.parent("Unit", &attrs(&[("name", unit.name)]), |xml| {
+        let mut base: Attrs = unit
+            .base
+            .exponents()
+            .into_iter()
+            .filter(|&(_, e)| e != 0)
+            .map(|(k, e)| (k, e.to_string()))
+            .collect();
+        if unit.base.factor != 1.0 {
+            base.push(("factor", xs_double(unit.base.factor)));
+        }
+        if unit.base.offset != 0.0 {
+            base.push(("offset", xs_double(unit.base.offset)));
+        }
+        xml.empty("BaseUnit", &base)?;
+        for d in unit.display_units {
+            let mut a = attrs(&[("name", d.name)]);
+            a.push(("factor", xs_double(d.factor)));
+            if d.offset != 0.0 {
+                a.push(("offset", xs_double(d.offset)));
+            }
+            xml.empty("DisplayUnit", &a)?;
+        }
+        Ok(())
+    })
+}
+
+fn unknowns(xml: &mut Xml, name: &str, list: &[usize]) -> io::Result<()> {
+    // The schema requires at least one <Unknown> if the element is present.
+    if list.is_empty() {
+        return Ok(());
+    }
+    xml.parent(name, &Attrs::new(), |xml| {
+        list.iter()
+            .try_for_each(|i| xml.empty("Unknown", &vec![("index", i.to_string())]))
+    })
+}
+
+/// modelDescription.xml of the FMU `M`, stamped with `generation_time` (pass
+/// a fixed time for reproducible packages and tests). Fails with the list of
+/// table problems if the variable or unit table is invalid.
+pub fn model_description<M: CoSimModel>(
+    generation_time: SystemTime,
+) -> Result<String, Vec<String>> {
+    check_tables::<M>().map_err(|e| vec![e])?;
+    write::<M>(generation_time).map_err(|e| vec![format!("cannot write XML: {e}")])
+}
+
+fn write<M: CoSimModel>(generation_time: SystemTime) -> io::Result<String> {
+    let info = M::info();
+    let table = M::variables();
+    let used_units: Vec<&Unit> = M::units()
+        .iter()
+        .filter(|u| table.iter().any(|v| v.unit == Some(u.name)))
+        .collect();
+    let mut xml = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
+    xml.0
+        .write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+    let tool = concat!("spurdyn-fmi2 ", env!("CARGO_PKG_VERSION"));
+    let mut root = attrs(&[
+        ("fmiVersion", "2.0"),
+        ("modelName", info.model_name),
+        ("guid", M::GUID),
+        ("description", info.description),
+        ("author", info.author),
+        ("version", info.version),
+        ("generationTool", tool),
+    ]);
+    root.push(("generationDateAndTime", xs_datetime(generation_time)));
+    root.extend(attrs(&[
+        ("variableNamingConvention", "flat"),
+        ("numberOfEventIndicators", "0"),
+    ]));
+    xml.parent("fmiModelDescription", &root, |xml| {
+        let mut cs = attrs(&[("modelIdentifier", M::MODEL_IDENTIFIER)]);
+        cs.extend(attrs(&CO_SIMULATION_FLAGS));
+        xml.empty("CoSimulation", &cs)?;
+        if !used_units.is_empty() {
+            xml.parent("UnitDefinitions", &Attrs::new(), |xml| {
+                used_units.iter().try_for_each(|u| write_unit(xml, u))
+            })?;
+        }
+        xml.parent("LogCategories", &Attrs::new(), |xml| {
+            Category::ALL.iter().try_for_each(|c| {
+                xml.empty(
+                    "Category",
+                    &attrs(&[("name", c.name()), ("description", c.description())]),
+                )
+            })
+        })?;
+        if let Some(e) = info.default_experiment {
+            let mut a = vec![
+                ("startTime", xs_double(e.start_time)),
+                ("stopTime", xs_double(e.stop_time)),
+            ];
+            if let Some(tol) = e.tolerance {
+                a.push(("tolerance", xs_double(tol)));
+            }
+            a.push(("stepSize", xs_double(e.step_size)));
+            xml.empty("DefaultExperiment", &a)?;
+        }
+        xml.parent("ModelVariables", &Attrs::new(), |xml| {
+            table.iter().try_for_each(|v| write_variable(xml, v))
+        })?;
+        xml.parent("ModelStructure", &Attrs::new(), |xml| {
+            unknowns(xml, "Outputs", &output_indices(table))?;
+            unknowns(xml, "InitialUnknowns", &initial_unknown_indices(table))
+        })
+    })?;
+    let mut bytes = xml.0.into_inner();
+    bytes.push(b'\n');
+    String::from_utf8(bytes).map_err(io::Error::other)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::time::Duration;
+
+    #[test]
+    fn datetime_is_valid_utc() {
+        let t = UNIX_EPOCH + Duration::from_secs(1_797_148_800);
+        assert_eq!(xs_datetime(t), "2026-12-13T08:00:00Z");
+        assert_eq!(xs_datetime(UNIX_EPOCH), "1970-01-01T00:00:00Z");
+        assert_eq!(
+            xs_datetime(UNIX_EPOCH + Duration::from_secs(951_782_400)),
+            "2000-02-29T00:00:00Z"
+        );
+        assert_eq!(
+            xs_datetime(UNIX_EPOCH - Duration::from_secs(1)),
+            "1969-12-31T23:59:59Z"
+        );
+    }
+
+    #[test]
+    fn doubles_roundtrip() {
+        for x in [0.1, -0.0, 1e-300, 57.29577951308232, 1e21, 123456789.0] {
+            let s = xs_double(x);
+            assert_eq!(s.parse::<f64>().map(f64::to_bits), Ok(x.to_bits()), "{s}");
+        }
+        assert_eq!(xs_double(f64::NEG_INFINITY), "-INF");
+    }
+}

@@ -1,0 +1,774 @@
+//! The variable table: the single source of truth for value references, the
+//! typed handles the model code uses, the checks of `fmi2Set*`/`fmi2Get*` and
+//! the `<ModelVariables>` of modelDescription.xml.
+//!
+//! A table is declared with [`variables!`](crate::variables!), which gives
+//! every variable the value reference of its position (so references are
+//! unique across all types, and a reference used with the wrong
+//! `fmi2GetXxx` is detected) and a typed handle ([`RealVar`], …) so that
+//! model code cannot read a Boolean as a Real.
+
+use std::fmt;
+use std::marker::PhantomData;
+
+use crate::units::Unit;
+
+/// FMI base type of a scalar variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum VarType {
+    /// `<Real>` (f64)
+    Real,
+    /// `<Integer>` (i32)
+    Integer,
+    /// `<Boolean>`
+    Boolean,
+    /// `<String>` (UTF-8)
+    String,
+}
+
+impl VarType {
+    /// The XML element name, also used in messages.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Real => "Real",
+            Self::Integer => "Integer",
+            Self::Boolean => "Boolean",
+            Self::String => "String",
+        }
+    }
+}
+
+/// `causality` attribute.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Causality {
+    /// Independent parameter, set by the importer before initialization.
+    Parameter,
+    /// Parameter computed by the model during initialization.
+    CalculatedParameter,
+    /// Set by the importer at communication points.
+    Input,
+    /// Computed by the model, read by the importer.
+    Output,
+    /// Internal value exposed for inspection.
+    Local,
+    /// The independent variable (time).
+    Independent,
+}
+
+impl Causality {
+    /// The XML attribute value.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Parameter => "parameter",
+            Self::CalculatedParameter => "calculatedParameter",
+            Self::Input => "input",
+            Self::Output => "output",
+            Self::Local => "local",
+            Self::Independent => "independent",
+        }
+    }
+}
+
+/// `variability` attribute.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Variability {
+    /// Never changes.
+    Constant,
+    /// Fixed after initialization.
+    Fixed,
+    /// Changes only at points where the importer sets it.
+    Tunable,
+    /// Changes only at discrete instants.
+    Discrete,
+    /// May change continuously (Real only).
+    Continuous,
+}
+
+impl Variability {
+    /// The XML attribute value.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Constant => "constant",
+            Self::Fixed => "fixed",
+            Self::Tunable => "tunable",
+            Self::Discrete => "discrete",
+            Self::Continuous => "continuous",
+        }
+    }
+}
+
+/// `initial` attribute: how the start value is to be interpreted.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Initial {
+    /// Initialized with the start value.
+    Exact,
+    /// Start value is a guess the model may change during initialization.
+    Approx,
+    /// Computed during initialization; no start value.
+    Calculated,
+}
+
+impl Initial {
+    /// The XML attribute value.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Exact => "exact",
+            Self::Approx => "approx",
+            Self::Calculated => "calculated",
+        }
+    }
+}
+
+/// A start value, typed like its variable.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Start {
+    /// Start of a Real variable.
+    Real(f64),
+    /// Start of an Integer variable.
+    Integer(i32),
+    /// Start of a Boolean variable.
+    Boolean(bool),
+    /// Start of a String variable.
+    String(&'static str),
+}
+
+impl Start {
+    /// The type this start value belongs to.
+    pub const fn var_type(&self) -> VarType {
+        match self {
+            Self::Real(_) => VarType::Real,
+            Self::Integer(_) => VarType::Integer,
+            Self::Boolean(_) => VarType::Boolean,
+            Self::String(_) => VarType::String,
+        }
+    }
+}
+
+/// One `<ScalarVariable>`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Variable {
+    /// Unique flat name.
+    pub name: &'static str,
+    /// Value reference; equals the position in the table.
+    pub value_reference: u32,
+    /// Base type.
+    pub var_type: VarType,
+    /// `causality`.
+    pub causality: Causality,
+    /// `variability`.
+    pub variability: Variability,
+    /// `initial`; `None` only for inputs and the independent variable, for
+    /// which FMI 2.0 forbids the attribute.
+    pub initial: Option<Initial>,
+    /// Start value (required or forbidden depending on the three above).
+    pub start: Option<Start>,
+    /// Unit name (Real only), one of the model's [`Unit`]s.
+    pub unit: Option<&'static str>,
+    /// Display unit name (Real only), one of the unit's display units.
+    pub display_unit: Option<&'static str>,
+    /// Human-readable description; empty means none.
+    pub description: &'static str,
+}
+
+impl Variable {
+    /// Whether the start value is the value the variable takes at
+    /// initialization (inputs behave like `initial="exact"`).
+    pub fn start_is_exact(&self) -> bool {
+        self.initial == Some(Initial::Exact) || self.causality == Causality::Input
+    }
+}
+
+/// Typed handle of a variable: the model's way to address the [`Values`]
+/// store. `T` is the Rust value type (`f64`, `i32`, `bool`, `String`).
+///
+/// [`Values`]: crate::Values
+pub struct Var<T> {
+    vr: u32,
+    _type: PhantomData<fn() -> T>,
+}
+
+impl<T> Var<T> {
+    /// Handle of value reference `vr` (normally generated by `variables!`).
+    pub const fn new(vr: u32) -> Self {
+        Self {
+            vr,
+            _type: PhantomData,
+        }
+    }
+
+    /// The value reference.
+    pub const fn value_reference(self) -> u32 {
+        self.vr
+    }
+}
+
+impl<T> Clone for Var<T> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<T> Copy for Var<T> {}
+
+impl<T> PartialEq for Var<T> {
+    fn eq(&self, other: &Self) -> bool {
+        self.vr == other.vr
+    }
+}
+
+impl<T> Eq for Var<T> {}
+
+impl<T> fmt::Debug for Var<T> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "Var({})", self.vr)
+    }
+}
+
+/// Handle of a Real variable.
+pub type RealVar = Var<f64>;
+/// Handle of an Integer variable.
+pub type IntegerVar = Var<i32>;
+/// Handle of a Boolean variable.
+pub type BooleanVar = Var<bool>;
+/// Handle of a String variable.
+pub type StringVar = Var<String>;
+
+/// Declaration of a variable of Rust type `T`, built with `const` methods
+/// inside [`variables!`](crate::variables!). The type parameter makes the
+/// handle type and the declaration agree at compile time.
+#[derive(Clone, Copy, Debug)]
+pub struct Decl<T> {
+    var: Variable,
+    _type: PhantomData<fn() -> T>,
+}
+
+const fn declare<T>(name: &'static str, var_type: VarType) -> Decl<T> {
+    let variability = match var_type {
+        VarType::Real => Variability::Continuous,
+        _ => Variability::Discrete,
+    };
+    Decl {
+        var: Variable {
+            name,
+            value_reference: 0,
+            var_type,
+            causality: Causality::Local,
+            variability,
+            initial: Some(Initial::Calculated),
+            start: None,
+            unit: None,
+            display_unit: None,
+            description: "",
+        },
+        _type: PhantomData,
+    }
+}
+
+/// Declares a Real variable (default: local, continuous, calculated).
+pub const fn real(name: &'static str) -> Decl<f64> {
+    declare(name, VarType::Real)
+}
+
+/// Declares an Integer variable (default: local, discrete, calculated).
+pub const fn integer(name: &'static str) -> Decl<i32> {
+    declare(name, VarType::Integer)
+}
+
+/// Declares a Boolean variable (default: local, discrete, calculated).
+pub const fn boolean(name: &'static str) -> Decl<bool> {
+    declare(name, VarType::Boolean)
+}
+
+/// Declares a String variable (default: local, discrete, calculated).
+pub const fn string(name: &'static str) -> Decl<String> {
+    declare(name, VarType::String)
+}
+
+impl<T> Decl<T> {
+    const fn natural_variability(&self) -> Variability {
+        match self.var.var_type {
+            VarType::Real => Variability::Continuous,
+            _ => Variability::Discrete,
+        }
+    }
+
+    const fn with(
+        mut self,
+        causality: Causality,
+        variability: Variability,
+        initial: Option<Initial>,
+    ) -> Self {
+        self.var.causality = causality;
+        self.var.variability = variability;
+        self.var.initial = initial;
+        self
+    }
+
+    /// `causality="parameter" variability="fixed" initial="exact"`; needs a start.
+    pub const fn parameter(self) -> Self {
+        self.with(
+            Causality::Parameter,
+            Variability::Fixed,
+            Some(Initial::Exact),
+        )
+    }
+
+    /// `causality="calculatedParameter" variability="fixed" initial="calculated"`.
+    pub const fn calculated_parameter(self) -> Self {
+        self.with(
+            Causality::CalculatedParameter,
+            Variability::Fixed,
+            Some(Initial::Calculated),
+        )
+    }
+
+    /// `causality="input"` (continuous for Real, discrete otherwise); needs a start.
+    pub const fn input(self) -> Self {
+        let v = self.natural_variability();
+        self.with(Causality::Input, v, None)
+    }
+
+    /// `causality="output" initial="calculated"` (continuous for Real).
+    pub const fn output(self) -> Self {
+        let v = self.natural_variability();
+        self.with(Causality::Output, v, Some(Initial::Calculated))
+    }
+
+    /// `causality="local" initial="calculated"` (continuous for Real).
+    pub const fn local(self) -> Self {
+        let v = self.natural_variability();
+        self.with(Causality::Local, v, Some(Initial::Calculated))
+    }
+
+    /// `variability="constant" initial="exact"`; needs a start.
+    pub const fn constant(mut self) -> Self {
+        self.var.variability = Variability::Constant;
+        self.var.initial = Some(Initial::Exact);
+        self
+    }
+
+    /// `variability="fixed"`.
+    pub const fn fixed(mut self) -> Self {
+        self.var.variability = Variability::Fixed;
+        self
+    }
+
+    /// `variability="tunable"`: parameters become settable between steps.
+    pub const fn tunable(mut self) -> Self {
+        self.var.variability = Variability::Tunable;
+        self
+    }
+
+    /// `variability="discrete"`.
+    pub const fn discrete(mut self) -> Self {
+        self.var.variability = Variability::Discrete;
+        self
+    }
+
+    /// `initial="exact"`.
+    pub const fn exact(mut self) -> Self {
+        self.var.initial = Some(Initial::Exact);
+        self
+    }
+
+    /// `initial="approx"`.
+    pub const fn approx(mut self) -> Self {
+        self.var.initial = Some(Initial::Approx);
+        self
+    }
+
+    /// `initial="calculated"`.
+    pub const fn calculated(mut self) -> Self {
+        self.var.initial = Some(Initial::Calculated);
+        self
+    }
+
+    /// `description`.
+    pub const fn description(mut self, text: &'static str) -> Self {
+        self.var.description = text;
+        self
+    }
+
+    const fn with_start(mut self, start: Start) -> Self {
+        self.var.start = Some(start);
+        self
+    }
+}
+
+impl Decl<f64> {
+    /// Start value.
+    pub const fn start(self, value: f64) -> Self {
+        self.with_start(Start::Real(value))
+    }
+
+    /// `unit`, one of the model's units.
+    pub const fn unit(mut self, unit: &'static str) -> Self {
+        self.var.unit = Some(unit);
+        self
+    }
+
+    /// `displayUnit`, one of the unit's display units.
+    pub const fn display_unit(mut self, display_unit: &'static str) -> Self {
+        self.var.display_unit = Some(display_unit);
+        self
+    }
+
+    /// `causality="independent" variability="continuous"` (time); no start.
+    pub const fn independent(self) -> Self {
+        self.with(Causality::Independent, Variability::Continuous, None)
+    }
+}
+
+impl Decl<i32> {
+    /// Start value.
+    pub const fn start(self, value: i32) -> Self {
+        self.with_start(Start::Integer(value))
+    }
+}
+
+impl Decl<bool> {
+    /// Start value.
+    pub const fn start(self, value: bool) -> Self {
+        self.with_start(Start::Boolean(value))
+    }
+}
+
+impl Decl<String> {
+    /// Start value.
+    pub const fn start(self, value: &'static str) -> Self {
+        self.with_start(Start::String(value))
+    }
+}
+
+/// Table entry of `decl` under the handle `var` (used by `variables!`; the
+/// shared `T` makes a `RealVar` with an `integer(..)` declaration a type
+/// error).
+pub const fn entry<T>(decl: Decl<T>, var: Var<T>) -> Variable {
+    let mut v = decl.var;
+    v.value_reference = var.vr;
+    v
+}
+
+/// Declares typed handles and the variable table in one list.
+///
+/// ```
+/// use spurdyn_fmi2::{RealVar, BooleanVar};
+/// spurdyn_fmi2::variables! {
+///     /// Every variable of the example.
+///     pub static VARIABLES;
+///     /// Simulation time.
+///     pub const TIME: RealVar = real("time").independent().unit("s");
+///     /// Spring stiffness.
+///     pub const K: RealVar = real("k").parameter().start(4.0).unit("N/m");
+///     /// Whether the damper is active.
+///     pub const DAMPED: BooleanVar = boolean("damped").parameter().start(true);
+/// }
+/// assert_eq!(K.value_reference(), 1);
+/// assert_eq!(VARIABLES[2].name, "damped");
+/// ```
+///
+/// Value references are the declaration positions (0, 1, …). The builder
+/// functions [`real`], [`integer`], [`boolean`] and [`string`] are in scope
+/// inside the declarations. Use one invocation per module (it defines a
+/// hidden `__SpurdynFmi2VarIndex` enum that counts the entries without macro
+/// recursion, so tables of any size compile).
+#[macro_export]
+macro_rules! variables {
+    (
+        $(#[$table_meta:meta])*
+        $table_vis:vis static $table:ident;
+        $(
+            $(#[$meta:meta])*
+            $vis:vis const $name:ident : $handle:ty = $decl:expr;
+        )*
+    ) => {
+        #[doc(hidden)]
+        #[allow(non_camel_case_types, clippy::upper_case_acronyms)]
+        enum __SpurdynFmi2VarIndex { $($name,)* }
+
+        $(
+            $(#[$meta])*
+            $vis const $name: $handle = <$handle>::new(__SpurdynFmi2VarIndex::$name as u32);
+        )*
+
+        $(#[$table_meta])*
+        $table_vis static $table: &[$crate::Variable] = &[
+            $({
+                #[allow(unused_imports)]
+                use $crate::variables::{boolean, integer, real, string};
+                $crate::variables::entry($decl, $name)
+            },)*
+        ];
+    };
+}
+
+/// Checks a table against the FMI 2.0 rules (section 2.2.7) and the layer's
+/// own requirements. Returns every problem found, so a model author sees all
+/// of them at once. `fmi2Instantiate` refuses to run a model whose table
+/// fails; model crates should also call this in a unit test.
+pub fn validate(table: &[Variable], units: &[Unit]) -> Result<(), Vec<String>> {
+    let mut problems = Vec::new();
+    validate_units(units, &mut problems);
+    for (index, var) in table.iter().enumerate() {
+        validate_variable(table, units, index, var, &mut problems);
+    }
+    let independents = table
+        .iter()
+        .filter(|v| v.causality == Causality::Independent)
+        .count();
+    if independents > 1 {
+        problems.push(format!(
+            "{independents} independent variables; at most one is allowed"
+        ));
+    }
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        Err(problems)
+    }
+}
+
+fn validate_units(units: &[Unit], problems: &mut Vec<String>) {
+    for (i, unit) in units.iter().enumerate() {
+        if !is_xml_name_text(unit.name) {
+            problems.push(format!(
+                "unit {:?}: empty or contains control characters",
+                unit.name
+            ));
+        }
+        if units[..i].iter().any(|u| u.name == unit.name) {
+            problems.push(format!("unit {:?} declared twice", unit.name));
+        }
+        if !(unit.base.factor.is_finite()
+            && unit.base.factor != 0.0
+            && unit.base.offset.is_finite())
+        {
+            problems.push(format!(
+                "unit {:?}: base unit factor/offset must be finite, factor non-zero",
+                unit.name
+            ));
+        }
+        for (j, du) in unit.display_units.iter().enumerate() {
+            if !is_xml_name_text(du.name)
+                || unit.display_units[..j].iter().any(|d| d.name == du.name)
+            {
+                problems.push(format!(
+                    "unit {:?}: display unit {:?} invalid or declared twice",
+                    unit.name, du.name
+                ));
+            }
+            if !(du.factor.is_finite() && du.factor != 0.0 && du.offset.is_finite()) {
+                problems.push(format!(
+                    "unit {:?}: display unit {:?} factor/offset must be finite, factor non-zero",
+                    unit.name, du.name
+                ));
+            }
+        }
+    }
+}
+
+fn validate_variable(
+    table: &[Variable],
+    units: &[Unit],
+    index: usize,
+    var: &Variable,
+    problems: &mut Vec<String>,
+) {
+    let name = var.name;
+    let mut report = |msg: String| problems.push(format!("variable {name:?}: {msg}"));
+    if u32::try_from(index).ok() != Some(var.value_reference) {
+        report(format!(
+            "value reference {} must equal its table position {index}",
+            var.value_reference
+        ));
+    }
+    if !is_xml_name_text(name) {
+        report("name is empty or contains control characters".into());
+    }
+    if table[..index].iter().any(|v| v.name == name) {
+        report("name is not unique".into());
+    }
+    if !is_xml_text(var.description) {
+        report("description contains control characters".into());
+    }
+    if var.var_type != VarType::Real && var.variability == Variability::Continuous {
+        report(format!(
+            "a {} variable cannot be continuous",
+            var.var_type.name()
+        ));
+    }
+    if !legal_combination(var.causality, var.variability, var.initial) {
+        report(format!(
+            "causality={} variability={} initial={} is not a legal FMI 2.0 combination",
+            var.causality.name(),
+            var.variability.name(),
+            var.initial.map_or("(none)", Initial::name)
+        ));
+    }
+    if var.causality == Causality::Independent && var.var_type != VarType::Real {
+        report("the independent variable must be Real".into());
+    }
+    let needs_start = var.causality == Causality::Input
+        || matches!(var.initial, Some(Initial::Exact | Initial::Approx));
+    match (needs_start, var.start) {
+        (true, None) => report("a start value is required".into()),
+        (false, Some(_)) => {
+            report("a start value is not allowed (initial=calculated or independent)".into())
+        }
+        (_, Some(start)) => {
+            if start.var_type() != var.var_type {
+                report(format!(
+                    "start value of type {} for a {} variable",
+                    start.var_type().name(),
+                    var.var_type.name()
+                ));
+            }
+            match start {
+                Start::Real(x) if !x.is_finite() => report("start value must be finite".into()),
+                Start::String(s) if !is_xml_text(s) => {
+                    report("start string contains control characters".into())
+                }
+                _ => {}
+            }
+        }
+        (false, None) => {}
+    }
+    if var.var_type != VarType::Real && (var.unit.is_some() || var.display_unit.is_some()) {
+        report("only Real variables have units".into());
+    }
+    match (var.unit, var.display_unit) {
+        (None, Some(_)) => report("displayUnit without unit".into()),
+        (Some(u), display) => match units.iter().find(|d| d.name == u) {
+            None => report(format!("unit {u:?} is not defined")),
+            Some(unit) => {
+                if let Some(d) = display
+                    && unit.display_unit(d).is_none()
+                {
+                    report(format!("display unit {d:?} is not defined for unit {u:?}"));
+                }
+            }
+        },
+        (None, None) => {}
+    }
+}
+
+/// The legal (causality, variability, initial) triples of FMI 2.0 section
+/// 2.2.7, with `initial` spelled out (the layer always writes it where it is
+/// allowed, and never where it is not).
+fn legal_combination(c: Causality, v: Variability, i: Option<Initial>) -> bool {
+    use Causality as C;
+    use Initial as I;
+    use Variability as V;
+    match (c, v) {
+        (C::Parameter, V::Fixed | V::Tunable) => i == Some(I::Exact),
+        (C::CalculatedParameter, V::Fixed | V::Tunable) => {
+            matches!(i, Some(I::Calculated | I::Approx))
+        }
+        (C::Input, V::Discrete | V::Continuous) => i.is_none(),
+        (C::Output | C::Local, V::Constant) => i == Some(I::Exact),
+        (C::Output, V::Discrete | V::Continuous) => i.is_some(),
+        (C::Local, V::Fixed | V::Tunable) => matches!(i, Some(I::Calculated | I::Approx)),
+        (C::Local, V::Discrete | V::Continuous) => i.is_some(),
+        (C::Independent, V::Continuous) => i.is_none(),
+        _ => false,
+    }
+}
+
+/// Text that XML 1.0 can carry in an attribute (no control characters other
+/// than tab, newline and carriage return).
+fn is_xml_text(s: &str) -> bool {
+    s.chars()
+        .all(|c| !c.is_control() || matches!(c, '\t' | '\n' | '\r'))
+}
+
+/// A non-empty name without any control character (fmpy rejects CR, LF and
+/// TAB in flat names).
+fn is_xml_name_text(s: &str) -> bool {
+    !s.trim().is_empty() && !s.chars().any(char::is_control)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::units::STANDARD_UNITS;
+
+    crate::variables! {
+        static TABLE;
+        const T: RealVar = real("time").independent().unit("s");
+        const P: IntegerVar = integer("teeth").parameter().start(23);
+        const U: RealVar = real("u").input().start(0.0).unit("N.m");
+        const Y: RealVar = real("y").output().unit("rad").display_unit("arcsec");
+        const TAG: StringVar = string("tag").parameter().tunable().start("x");
+        const ON: BooleanVar = boolean("on").output().exact().start(false);
+    }
+
+    #[test]
+    fn macro_assigns_positions_and_types() {
+        assert_eq!(
+            [
+                T.value_reference(),
+                P.value_reference(),
+                U.value_reference(),
+                Y.value_reference()
+            ],
+            [0, 1, 2, 3]
+        );
+        assert_eq!(TAG.value_reference(), 4);
+        assert_eq!(ON.value_reference(), 5);
+        assert_eq!(TABLE[1].var_type, VarType::Integer);
+        assert_eq!(TABLE[1].variability, Variability::Fixed);
+        assert_eq!(TABLE[5].variability, Variability::Discrete);
+        assert_eq!(TABLE[2].initial, None);
+        assert_eq!(TABLE[4].variability, Variability::Tunable);
+        assert_eq!(validate(TABLE, STANDARD_UNITS), Ok(()));
+    }
+
+    fn problems(v: Variable) -> Vec<String> {
+        validate(&[v], STANDARD_UNITS).err().unwrap_or_default()
+    }
+
+    #[test]
+    fn rules_of_section_2_2_7_are_enforced() {
+        let input_without_start = entry(real("u").input(), Var::new(0));
+        assert!(problems(input_without_start)[0].contains("start value is required"));
+        let calculated_with_start = entry(real("y").output().start(1.0), Var::new(0));
+        assert!(problems(calculated_with_start)[0].contains("not allowed"));
+        let discrete_param = entry(real("p").parameter().discrete().start(1.0), Var::new(0));
+        assert!(problems(discrete_param)[0].contains("not a legal"));
+        let continuous_int = entry(integer("n").output(), Var::new(0));
+        assert!(problems(continuous_int).is_empty());
+        let mut bad = entry(integer("n").output(), Var::new(0));
+        bad.variability = Variability::Continuous;
+        assert!(problems(bad)[0].contains("cannot be continuous"));
+        let nan = entry(real("p").parameter().start(f64::NAN), Var::new(0));
+        assert!(problems(nan)[0].contains("finite"));
+        let unit = entry(
+            real("p").parameter().start(1.0).unit("furlong"),
+            Var::new(0),
+        );
+        assert!(problems(unit)[0].contains("not defined"));
+        let display = entry(
+            real("p")
+                .parameter()
+                .start(1.0)
+                .unit("N")
+                .display_unit("deg"),
+            Var::new(0),
+        );
+        assert!(problems(display)[0].contains("display unit"));
+        let vr = entry(real("p").parameter().start(1.0), Var::new(7));
+        assert!(problems(vr)[0].contains("table position"));
+        let name = entry(real("a\tb").parameter().start(1.0), Var::new(0));
+        assert!(problems(name)[0].contains("control"));
+    }
+
+    #[test]
+    fn duplicates_are_reported() {
+        let a = entry(real("a").parameter().start(1.0), Var::new(0));
+        let b = entry(real("a").independent(), Var::new(1));
+        let c = entry(real("c").independent(), Var::new(2));
+        let all = validate(&[a, b, c], STANDARD_UNITS).unwrap_err();
+        assert!(all.iter().any(|p| p.contains("not unique")));
+        assert!(all.iter().any(|p| p.contains("independent variables")));
+    }
+}
