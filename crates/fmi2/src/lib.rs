@@ -91,6 +91,7 @@
 //! * The memory callbacks are never used
 //!   (`canNotUseMemoryManagementFunctions="true"`).
 
+pub mod documentation;
 mod export;
 pub mod ffi;
 #[cfg(feature = "host")]

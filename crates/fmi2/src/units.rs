@@ -136,6 +136,17 @@ pub static STANDARD_UNITS: &[Unit] = &[
         &[DisplayUnit::scaled("rpm", RPM_PER_RAD_PER_S)],
     ),
     unit("rad/s2", BaseUnit::mechanical(0, 0, -2, 1), &[]),
+    // An angle counted in arc seconds (transmission errors are read so).
+    unit(
+        "arcsec",
+        BaseUnit {
+            factor: 1.0 / ARCSEC_PER_RAD,
+            ..BaseUnit::mechanical(0, 0, 0, 1)
+        },
+        &[],
+    ),
+    // Cycles per radian of an input angle (an angular frequency of a load law).
+    unit("1/rad", BaseUnit::mechanical(0, 0, 0, -1), &[]),
     unit("s", BaseUnit::mechanical(0, 0, 1, 0), &[]),
     unit("Hz", BaseUnit::mechanical(0, 0, -1, 0), &[]),
     unit(

@@ -232,3 +232,20 @@ fn invalid_tables_are_refused() {
     );
     assert!(spurdyn_fmi2::validate(common::VARIABLES, common::Toy::units()).is_ok());
 }
+
+#[test]
+fn documentation_lists_every_variable_escaped() {
+    let html = spurdyn_fmi2::documentation::index_html::<common::Toy>("<h1>Toy & co</h1>");
+    assert!(html.starts_with("<!DOCTYPE html>"));
+    assert!(
+        html.contains("<h1>Toy & co</h1>"),
+        "the introduction is the authors' HTML"
+    );
+    for v in common::Toy::variables() {
+        assert!(html.contains(&format!("<td>{}</td>", v.name)), "{}", v.name);
+    }
+    assert_eq!(
+        html.matches("<tr><td>").count(),
+        common::Toy::variables().len()
+    );
+}
