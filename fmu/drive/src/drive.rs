@@ -1,0 +1,435 @@
+//! The drive behind the co-simulation trait: FMU parameters become scenario
+//! overrides, the model crate's `Simulation` does the stepping.
+
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+use spurdyn_fmi2::units::ARCSEC_PER_RAD;
+use spurdyn_fmi2::{
+    CoSimModel, DefaultExperiment, Experiment, IntegerVar, ModelInfo, RealVar, Start, StepError,
+    Values, Variable,
+};
+use spurdyn_model::{DriveParams, Inputs, IntegratorKind, Simulation, SimulationState};
+use spurdyn_scenario::{Scenario, preset_text};
+
+use crate::variables::*;
+
+/// The drive FMU's model.
+pub struct DriveFmu {
+    /// Built at initialisation from the parameters; `None` before.
+    run: Option<Run>,
+}
+
+/// A resolved drive and its run.
+struct Run {
+    /// The overrides it was built from (to rebuild for a foreign snapshot).
+    overrides: Overrides,
+    simulation: Simulation,
+}
+
+/// Everything the FMU parameters decide, in scenario terms: the base (preset
+/// name or TOML text), the `KEY=VALUE` assignments over it and the integrator.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Overrides {
+    /// `scenario` parameter.
+    pub scenario: String,
+    /// Assignments in scenario syntax, applied in order.
+    pub sets: Vec<String>,
+    /// Integrator choice.
+    pub integrator: IntegratorChoice,
+}
+
+/// `integrator` parameter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum IntegratorChoice {
+    /// 0: ROS2.
+    Fast,
+    /// 1: Dormand-Prince.
+    Reference,
+}
+
+impl IntegratorChoice {
+    fn kind(self) -> IntegratorKind {
+        match self {
+            Self::Fast => IntegratorKind::Fast,
+            Self::Reference => IntegratorKind::REFERENCE,
+        }
+    }
+}
+
+/// What an FMU state holds besides the layer's values: the run's
+/// overrides (so a snapshot restores into an instance set up differently)
+/// and the simulation state.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct DriveState {
+    overrides: Option<Overrides>,
+    simulation: Option<SimulationState>,
+}
+
+/// Whether the variable with value reference `vr` holds its start value.
+fn at_start(vr: u32, value: Start) -> bool {
+    TABLE[vr as usize].start == Some(value)
+}
+
+/// A real parameter's value if it differs from its start value.
+fn changed_real(values: &Values, var: RealVar) -> Option<f64> {
+    let value = values.get(var);
+    (!at_start(var.value_reference(), Start::Real(value))).then_some(value)
+}
+
+/// Checks an Integer mode parameter against its allowed range.
+fn mode(
+    values: &Values,
+    var: IntegerVar,
+    allowed: std::ops::RangeInclusive<i32>,
+) -> Result<i32, String> {
+    let value = values.get(var);
+    if allowed.contains(&value) {
+        Ok(value)
+    } else {
+        Err(format!(
+            "{} = {value} is out of range: allowed {} to {}",
+            TABLE[var.value_reference() as usize].name,
+            allowed.start(),
+            allowed.end()
+        ))
+    }
+}
+
+impl Overrides {
+    /// The overrides the parameters in `values` ask for (the rule is in
+    /// [`crate::variables`]). Validation of the values themselves is the
+    /// scenario layer's, which names the scenario key.
+    pub fn from_values(values: &Values) -> Result<Self, String> {
+        let mut sets = Vec::new();
+        let drive_mode = mode(values, DRIVE_MODE, 0..=2)?;
+        let load_mode = mode(values, LOAD_MODE, 0..=2)?;
+        // The speed a servo or prescribed motion follows is the omega_ref
+        // input; the scenario's nominal speed only names the default.
+        if !at_start(DRIVE_MODE.value_reference(), Start::Integer(drive_mode)) {
+            sets.push(
+                match drive_mode {
+                    0 => "drive={kind=\"torque\",torque_nm=0.0}",
+                    1 => "drive={kind=\"speed_servo\",speed_rev_s=1.0}",
+                    _ => "drive={kind=\"prescribed_motion\",speed_rev_s=1.0}",
+                }
+                .to_string(),
+            );
+        }
+        let load_parameters = [
+            DEFAULT_LOAD_TORQUE,
+            SINE_AMPLITUDE,
+            SINE_FREQUENCY,
+            SINE_PHASE,
+        ];
+        let load_changed = !at_start(LOAD_MODE.value_reference(), Start::Integer(load_mode))
+            || load_parameters
+                .iter()
+                .any(|&v| changed_real(values, v).is_some());
+        if load_changed {
+            let mean = values.get(DEFAULT_LOAD_TORQUE);
+            sets.push(match load_mode {
+                0 => "load.torque={kind=\"external\"}".to_string(),
+                1 => format!("load.torque={{kind=\"constant\",torque_nm={mean:?}}}"),
+                _ => format!(
+                    "load.torque={{kind=\"sine\",mean_nm={mean:?},amplitude_nm={:?},frequency_cycles_per_rad={:?},phase_deg={:?}}}",
+                    values.get(SINE_AMPLITUDE),
+                    values.get(SINE_FREQUENCY),
+                    values.get(SINE_PHASE).to_degrees()
+                ),
+            });
+        }
+        if let Some(j) = changed_real(values, LOAD_INERTIA) {
+            sets.push(format!("load.inertia_kg_m2={j:?}"));
+        }
+        for (var, pair) in [(BACKLASH1, 1), (BACKLASH2, 2)] {
+            if let Some(b) = changed_real(values, var) {
+                sets.push(format!("pair{pair}.normal_backlash_um={:?}", b * 1e6));
+            }
+        }
+        if let Some(zeta) = changed_real(values, MESH_DAMPING_RATIO) {
+            sets.push(format!("mesh.damping_ratio={zeta:?}"));
+        }
+        let seed = values.get(ERROR_SEED);
+        if !at_start(ERROR_SEED.value_reference(), Start::Integer(seed)) {
+            sets.push(format!("error_seed={seed}"));
+        }
+        for (var, key) in [
+            (ENABLE_PE, "enable_profile_error"),
+            (ENABLE_IE, "enable_index_error"),
+        ] {
+            let on = values.get(var);
+            if !at_start(var.value_reference(), Start::Boolean(on)) {
+                sets.extend((1..=4).map(|g| format!("gear{g}.{key}={on}")));
+            }
+        }
+        let integrator = match mode(values, INTEGRATOR, 0..=1)? {
+            0 => IntegratorChoice::Fast,
+            _ => IntegratorChoice::Reference,
+        };
+        Ok(Self {
+            scenario: values.get(SCENARIO).to_string(),
+            sets,
+            integrator,
+        })
+    }
+
+    /// The scenario: `scenario` is a preset name unless it contains a line
+    /// break or `=`, then it is TOML text.
+    pub fn scenario(&self) -> Result<Scenario, String> {
+        let text = self.scenario.trim();
+        let (toml, origin) = if text.contains('\n') || text.contains('=') {
+            (text, "scenario parameter")
+        } else {
+            (preset_text(text).map_err(|e| e.to_string())?, text)
+        };
+        Scenario::from_toml(toml, origin, &self.sets).map_err(|e| e.to_string())
+    }
+
+    /// The resolved drive.
+    pub fn params(&self) -> Result<Arc<DriveParams>, String> {
+        DriveParams::new(&self.scenario()?)
+            .map(Arc::new)
+            .map_err(|e| e.to_string())
+    }
+}
+
+/// The inputs as the model holds them.
+fn inputs(values: &Values) -> Inputs {
+    Inputs {
+        motor_torque: values.get(MOTOR_TORQUE),
+        load_torque: values.get(LOAD_TORQUE),
+        omega_ref: values.get(OMEGA_REF),
+    }
+}
+
+/// Writes the outputs of the run's current point.
+fn write_outputs(simulation: &Simulation, values: &mut Values) {
+    let s = simulation.sample();
+    values.set(MOTOR_ANGLE, s.theta0_rad);
+    values.set(MOTOR_SPEED, s.omega0_rad_s);
+    values.set(LOAD_ANGLE, s.theta5_rad);
+    values.set(LOAD_SPEED, s.omega5_rad_s);
+    values.set(LTE, s.lte_rad);
+    values.set(LTE_ARCSEC, s.lte_rad * ARCSEC_PER_RAD);
+    values.set(TE1, s.te1_m);
+    values.set(TE2, s.te2_m);
+    values.set(MESH_FORCE1, s.f1_n);
+    values.set(MESH_FORCE2, s.f2_n);
+    values.set(MESH_STIFFNESS1, s.k1_n_per_m);
+    values.set(MESH_STIFFNESS2, s.k2_n_per_m);
+    values.set(CONTACT1, i32::from(s.contact1));
+    values.set(CONTACT2, i32::from(s.contact2));
+}
+
+impl CoSimModel for DriveFmu {
+    const MODEL_IDENTIFIER: &'static str = "SpurDynDrive";
+    const GUID: &'static str = "{5b1f3c2e-8d4a-4f6b-9c1e-2a7d0e9f4b63}";
+    type State = DriveState;
+
+    fn info() -> ModelInfo {
+        ModelInfo {
+            model_name: "SpurDynDrive",
+            description: "Two-stage spur gear drive of a solar-wing drive mechanism: 14-DOF nonlinear dynamics with time-varying mesh stiffness, backlash, profile and index errors (spurdyn)",
+            author: "spurdyn",
+            version: env!("CARGO_PKG_VERSION"),
+            default_experiment: Some(DefaultExperiment {
+                start_time: 0.0,
+                stop_time: 2.0,
+                step_size: 1e-3,
+                tolerance: None,
+            }),
+        }
+    }
+
+    fn variables() -> &'static [Variable] {
+        TABLE
+    }
+
+    fn instantiate(_values: &Values, _resource_location: Option<&str>) -> Result<Self, String> {
+        Ok(Self { run: None })
+    }
+
+    fn initialize(&mut self, values: &mut Values, experiment: &Experiment) -> Result<(), String> {
+        let overrides = Overrides::from_values(values)?;
+        // Resolving the drive tabulates the mesh stiffness: reuse it when
+        // only the inputs changed since the last call.
+        let params = match &self.run {
+            Some(run) if run.overrides == overrides => run.simulation.shared_params(),
+            _ => overrides.params()?,
+        };
+        let simulation = Simulation::at_equilibrium(
+            params,
+            overrides.integrator.kind(),
+            experiment.start_time,
+            inputs(values),
+        );
+        write_outputs(&simulation, values);
+        self.run = Some(Run {
+            overrides,
+            simulation,
+        });
+        Ok(())
+    }
+
+    fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), StepError> {
+        let run = self
+            .run
+            .as_mut()
+            .ok_or_else(|| StepError::Error("the drive is not initialised".into()))?;
+        let simulation = &mut run.simulation;
+        simulation.set_inputs(inputs(values));
+        let result = simulation.advance_to(t + h);
+        write_outputs(simulation, values);
+        result.map_err(|e| StepError::Discard {
+            reached: simulation.time(),
+            reason: e.to_string(),
+        })
+    }
+
+    fn save(&self) -> DriveState {
+        DriveState {
+            overrides: self.run.as_ref().map(|r| r.overrides.clone()),
+            simulation: self.run.as_ref().map(|r| r.simulation.save()),
+        }
+    }
+
+    fn restore(&mut self, state: &DriveState) -> Result<(), String> {
+        self.run = match (&state.overrides, &state.simulation) {
+            (Some(overrides), Some(saved)) => {
+                let params = match &self.run {
+                    Some(run) if &run.overrides == overrides => run.simulation.shared_params(),
+                    _ => overrides.params()?,
+                };
+                Some(Run {
+                    overrides: overrides.clone(),
+                    simulation: Simulation::restore(params, saved.clone()),
+                })
+            }
+            _ => None,
+        };
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use spurdyn_model::params::{Drive, Load};
+
+    fn paper() -> DriveParams {
+        DriveParams::new(&Scenario::preset("paper-baseline").unwrap()).unwrap()
+    }
+
+    #[test]
+    fn the_table_is_valid_fmi() {
+        spurdyn_fmi2::validate(TABLE, DriveFmu::units()).unwrap();
+    }
+
+    #[test]
+    fn start_values_are_the_paper_baseline_values() {
+        // The override rule (a parameter at its start value keeps the
+        // scenario's value) is only right if the starts are the preset's.
+        let p = paper();
+        let v = Values::new(TABLE);
+        assert_eq!(v.get(LOAD_INERTIA), p.inertia[5]);
+        assert_eq!(v.get(OMEGA_REF), p.omega_ref);
+        assert!(matches!(p.drive, Drive::SpeedServo { .. }));
+        assert_eq!(v.get(DRIVE_MODE), 1);
+        assert_eq!(
+            p.load,
+            Load::Constant {
+                torque: v.get(DEFAULT_LOAD_TORQUE)
+            }
+        );
+        assert_eq!(v.get(LOAD_MODE), 1);
+        assert_eq!(v.get(LOAD_TORQUE), v.get(DEFAULT_LOAD_TORQUE));
+        for (m, var) in [BACKLASH1, BACKLASH2].into_iter().enumerate() {
+            assert!((2.0 * p.meshes[m].beta - v.get(var)).abs() < 1e-18);
+        }
+        assert_eq!(p.meshes[0].damping_ratio, v.get(MESH_DAMPING_RATIO));
+        let scenario = Scenario::preset("paper-baseline").unwrap();
+        assert_eq!(i64::from(v.get(ERROR_SEED)), scenario.error_seed as i64);
+        // MODEL.md section 10: sine load A = 0.05 N m, one cycle per input revolution.
+        assert_eq!(v.get(SINE_AMPLITUDE), 0.05);
+        assert_eq!(v.get(SINE_FREQUENCY), 1.0 / std::f64::consts::TAU);
+        assert_eq!(v.get(SCENARIO), "paper-baseline");
+    }
+
+    #[test]
+    fn parameters_at_their_start_values_leave_the_scenario_alone() {
+        let o = Overrides::from_values(&Values::new(TABLE)).unwrap();
+        assert!(o.sets.is_empty(), "{:?}", o.sets);
+        assert_eq!(o.integrator, IntegratorChoice::Fast);
+        // A whole scenario text is authoritative for what the host left alone.
+        let mut v = Values::new(TABLE);
+        let text = format!(
+            "{}\n",
+            spurdyn_scenario::preset_text("paper-baseline").unwrap()
+        )
+        .replace("inertia_kg_m2 = 50.0", "inertia_kg_m2 = 20.0");
+        v.set(SCENARIO, text);
+        let p = Overrides::from_values(&v).unwrap().params().unwrap();
+        assert_eq!(p.inertia[5], 20.0);
+    }
+
+    #[test]
+    fn changed_parameters_reach_the_resolved_drive() {
+        let mut v = Values::new(TABLE);
+        v.set(LOAD_INERTIA, 10.0);
+        v.set(BACKLASH2, 40e-6);
+        v.set(MESH_DAMPING_RATIO, 0.1);
+        v.set(LOAD_MODE, 2);
+        v.set(SINE_AMPLITUDE, 0.2);
+        v.set(SINE_PHASE, 0.5);
+        v.set(DRIVE_MODE, 2);
+        v.set(ENABLE_IE, false);
+        v.set(INTEGRATOR, 1);
+        let o = Overrides::from_values(&v).unwrap();
+        assert_eq!(o.integrator, IntegratorChoice::Reference);
+        let p = o.params().unwrap();
+        assert_eq!(p.inertia[5], 10.0);
+        assert!((2.0 * p.meshes[1].beta - 40e-6).abs() < 1e-18);
+        assert_eq!(p.meshes[1].damping_ratio, 0.1);
+        assert_eq!(p.drive, Drive::PrescribedMotion);
+        match p.load {
+            Load::Sine {
+                mean,
+                amplitude,
+                frequency,
+                phase,
+            } => {
+                assert_eq!((mean, amplitude), (0.05, 0.2));
+                assert_eq!(frequency, 1.0 / std::f64::consts::TAU);
+                assert!((phase - 0.5).abs() < 1e-15);
+            }
+            other => panic!("{other:?}"),
+        }
+        // Index errors off on every gear: the index tables are all zero.
+        let scenario = o.scenario().unwrap();
+        for gear in [
+            &scenario.gear1,
+            &scenario.gear2,
+            &scenario.gear3,
+            &scenario.gear4,
+        ] {
+            assert!(!gear.enable_index_error && gear.enable_profile_error);
+        }
+    }
+
+    #[test]
+    fn bad_parameters_are_named_with_their_range() {
+        let mut v = Values::new(TABLE);
+        v.set(DRIVE_MODE, 7);
+        let e = Overrides::from_values(&v).unwrap_err();
+        assert_eq!(e, "drive_mode = 7 is out of range: allowed 0 to 2");
+        let mut v = Values::new(TABLE);
+        v.set(SCENARIO, "paper-nonexistent");
+        let e = Overrides::from_values(&v).unwrap().params().unwrap_err();
+        assert!(e.contains("paper-nonexistent"), "{e}");
+        let mut v = Values::new(TABLE);
+        v.set(BACKLASH1, -1e-6);
+        let e = Overrides::from_values(&v).unwrap().params().unwrap_err();
+        assert!(e.contains("pair1.normal_backlash_um"), "{e}");
+    }
+}

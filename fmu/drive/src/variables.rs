@@ -1,0 +1,122 @@
+//! The drive FMU's variables: names, value references, units and start values
+//! in one table, from which both the model code's handles and
+//! modelDescription.xml come.
+//!
+//! Parameters that mirror a scenario key start at the `paper-baseline` value
+//! (a test keeps them equal). A parameter left at its start value leaves the
+//! scenario's value in place; any other value overrides it. That rule keeps
+//! a full scenario text (`scenario`) authoritative for everything the host does
+//! not change, whether the host sets every start value at instantiation (some
+//! tools do) or only the ones it was given (fmpy).
+
+use spurdyn_fmi2::{BooleanVar, IntegerVar, RealVar, StringVar};
+
+/// The input shaft's nominal speed in the paper drive: 1 rev/s (rad/s).
+pub const NOMINAL_SPEED: f64 = std::f64::consts::TAU;
+
+spurdyn_fmi2::variables! {
+    /// The table, in value-reference order.
+    pub static TABLE;
+
+    // Inputs, held constant over each communication step.
+    /// Motor torque M0 on the input shaft (torque drive).
+    pub const MOTOR_TORQUE: RealVar = real("motor_torque").input().start(0.0).unit("N.m")
+        .description("Motor torque on the input shaft, used when drive_mode = 0");
+    /// Load torque M5 resisting at the load (load_mode 0).
+    pub const LOAD_TORQUE: RealVar = real("load_torque").input().start(0.05).unit("N.m")
+        .description("Resisting torque at the load inertia, used when load_mode = 0");
+    /// Speed reference of the servo and of prescribed motion.
+    pub const OMEGA_REF: RealVar = real("omega_ref").input().start(NOMINAL_SPEED).unit("rad/s")
+        .description("Input shaft speed reference (drive_mode 1 and 2)");
+
+    // Parameters (fixed after initialisation).
+    /// 0 torque, 1 speed servo, 2 prescribed motion.
+    pub const DRIVE_MODE: IntegerVar = integer("drive_mode").parameter().start(1)
+        .description("0: motor_torque drives; 1: PI speed servo on omega_ref; 2: input angle follows omega_ref exactly");
+    /// 0 input, 1 constant, 2 sine.
+    pub const LOAD_MODE: IntegerVar = integer("load_mode").parameter().start(1)
+        .description("0: load_torque input; 1: constant default_load_torque; 2: default_load_torque + sine_amplitude sin(2 pi sine_frequency theta0 + sine_phase)");
+    /// Load inertia J5.
+    pub const LOAD_INERTIA: RealVar = real("load_inertia").parameter().start(50.0).unit("kg.m2")
+        .description("Load inertia J5 on the output shaft");
+    /// F_d.
+    pub const DEFAULT_LOAD_TORQUE: RealVar = real("default_load_torque").parameter().start(0.05).unit("N.m")
+        .description("Constant load torque F_d (load_mode 1), mean of the sine load (load_mode 2)");
+    /// A.
+    pub const SINE_AMPLITUDE: RealVar = real("sine_amplitude").parameter().start(0.05).unit("N.m")
+        .description("Amplitude A of the sine load (load_mode 2)");
+    /// f in cycles per radian of input angle.
+    pub const SINE_FREQUENCY: RealVar = real("sine_frequency").parameter().start(1.0 / std::f64::consts::TAU).unit("1/rad")
+        .description("Sine load cycles per radian of input angle (1/(2 pi): once per input revolution)");
+    /// phi_L.
+    pub const SINE_PHASE: RealVar = real("sine_phase").parameter().start(0.0).unit("rad").display_unit("deg")
+        .description("Phase of the sine load");
+    /// Normal backlash of pair 1.
+    pub const BACKLASH1: RealVar = real("backlash1").parameter().start(10e-6).unit("m").display_unit("um")
+        .description("Normal backlash of pair 1 (gear 1 / gear 2)");
+    /// Normal backlash of pair 2.
+    pub const BACKLASH2: RealVar = real("backlash2").parameter().start(20e-6).unit("m").display_unit("um")
+        .description("Normal backlash of pair 2 (gear 3 / gear 4)");
+    /// Mesh damping ratio zeta of both meshes.
+    pub const MESH_DAMPING_RATIO: RealVar = real("mesh_damping_ratio").parameter().start(0.07)
+        .description("Mesh damping ratio of both pairs");
+    /// Seed of the error phases.
+    pub const ERROR_SEED: IntegerVar = integer("error_seed").parameter().start(1)
+        .description("Seed of the random profile and index error phases (same seed, same gear set)");
+    /// Profile errors on all gears.
+    pub const ENABLE_PE: BooleanVar = boolean("enable_pe").parameter().start(true)
+        .description("Profile errors of all four gears; false turns them off");
+    /// Index errors on all gears.
+    pub const ENABLE_IE: BooleanVar = boolean("enable_ie").parameter().start(true)
+        .description("Index errors of all four gears; false turns them off");
+    /// 0 fast, 1 reference.
+    pub const INTEGRATOR: IntegerVar = integer("integrator").parameter().start(0)
+        .description("0: fast (Rosenbrock ROS2, fixed steps); 1: reference (adaptive Dormand-Prince 5(4))");
+    /// Preset name or scenario TOML text.
+    pub const SCENARIO: StringVar = string("scenario").parameter().start("paper-baseline")
+        .description("A preset name (paper-baseline, paper-optimized) or a whole scenario in TOML: every model parameter");
+
+    // Outputs at the communication points.
+    /// theta0.
+    pub const MOTOR_ANGLE: RealVar = real("motor_angle").output().unit("rad")
+        .description("Motor (input shaft) angle theta0");
+    /// theta0'.
+    pub const MOTOR_SPEED: RealVar = real("motor_speed").output().unit("rad/s")
+        .description("Motor speed");
+    /// theta5.
+    pub const LOAD_ANGLE: RealVar = real("load_angle").output().unit("rad")
+        .description("Load angle theta5");
+    /// theta5'.
+    pub const LOAD_SPEED: RealVar = real("load_speed").output().unit("rad/s")
+        .description("Load speed");
+    /// LTE in rad.
+    pub const LTE: RealVar = real("lte").output().unit("rad").display_unit("arcsec")
+        .description("Load transmission error theta5 - theta0 / 100");
+    /// LTE in arcsec.
+    pub const LTE_ARCSEC: RealVar = real("lte_arcsec").output().unit("arcsec")
+        .description("Load transmission error in arc seconds");
+    /// TE of pair 1 along its line of action.
+    pub const TE1: RealVar = real("te1").output().unit("m").display_unit("um")
+        .description("Transmission error of pair 1, rb1 theta1 - rb2 theta2");
+    /// TE of pair 2.
+    pub const TE2: RealVar = real("te2").output().unit("m").display_unit("um")
+        .description("Transmission error of pair 2, rb3 theta3 - rb4 theta4");
+    /// F1.
+    pub const MESH_FORCE1: RealVar = real("mesh_force1").output().unit("N")
+        .description("Mesh force of pair 1 along the line of action (> 0 drive flank)");
+    /// F2.
+    pub const MESH_FORCE2: RealVar = real("mesh_force2").output().unit("N")
+        .description("Mesh force of pair 2");
+    /// k1(u).
+    pub const MESH_STIFFNESS1: RealVar = real("mesh_stiffness1").output().unit("N/m")
+        .description("Mesh stiffness of pair 1 at its current position");
+    /// k2(u).
+    pub const MESH_STIFFNESS2: RealVar = real("mesh_stiffness2").output().unit("N/m")
+        .description("Mesh stiffness of pair 2");
+    /// Contact state of pair 1.
+    pub const CONTACT1: IntegerVar = integer("contact1").output()
+        .description("Contact of pair 1: 1 drive flank, 0 separated, -1 back flank");
+    /// Contact state of pair 2.
+    pub const CONTACT2: IntegerVar = integer("contact2").output()
+        .description("Contact of pair 2: 1 drive flank, 0 separated, -1 back flank");
+}
