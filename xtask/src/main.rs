@@ -1,29 +1,50 @@
 //! Project automation, run as `cargo xtask <command>` (alias in .cargo/config.toml).
 //!
 //! `test` is the one test command of the project: CI (`.ci/run`) calls exactly it,
-//! and it sets up anything the tests need, so a fresh clone needs nothing else.
+//! and it sets up anything the tests need (the packaged FMU, a Python venv with
+//! fmpy), so a fresh clone needs nothing else.
 
+mod fmu;
+mod python;
+
+use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 const USAGE: &str = "usage: cargo xtask <command>
 
 commands:
-  test    formatting check, clippy (warnings are errors), all workspace tests
+  test    formatting check, clippy (warnings are errors), package the FMUs,
+          all workspace tests, then the Python (fmpy) tests in target/venv
+  fmu     build and package target/fmu/SpurDynDrive.fmu
   help    this text";
 
-/// Runs `cargo` with `args`, echoing the command; `Err` carries a message.
-fn cargo(args: &[&str]) -> Result<(), String> {
-    eprintln!("xtask: cargo {}", args.join(" "));
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
-    let status = Command::new(cargo)
+/// The workspace root (xtask lives one level below it).
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("."))
+}
+
+/// Runs `program` with `args` in the workspace root, echoing the command.
+fn run(program: &str, args: &[&str]) -> Result<(), String> {
+    eprintln!("xtask: {program} {}", args.join(" "));
+    let status = Command::new(program)
         .args(args)
+        .current_dir(root())
         .status()
-        .map_err(|e| format!("cannot start cargo: {e}"))?;
+        .map_err(|e| format!("cannot start {program}: {e}"))?;
     if status.success() {
         Ok(())
     } else {
-        Err(format!("`cargo {}` failed ({status})", args.join(" ")))
+        Err(format!("`{program} {}` failed ({status})", args.join(" ")))
     }
+}
+
+/// Runs `cargo` with `args`.
+fn cargo(args: &[&str]) -> Result<(), String> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
+    run(&cargo, args)
 }
 
 fn test() -> Result<(), String> {
@@ -36,13 +57,16 @@ fn test() -> Result<(), String> {
         "-D",
         "warnings",
     ])?;
-    cargo(&["test", "--workspace"])
+    fmu::package_all()?;
+    cargo(&["test", "--workspace"])?;
+    python::test()
 }
 
 fn main() -> ExitCode {
     let command = std::env::args().nth(1);
     let result = match command.as_deref() {
         Some("test") => test(),
+        Some("fmu") => fmu::package_all().map(|_| ()),
         Some("help") | Some("--help") | Some("-h") | None => {
             println!("{USAGE}");
             Ok(())

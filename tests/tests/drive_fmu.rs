@@ -1,0 +1,252 @@
+//! The packaged drive FMU, loaded with libloading the way an FMI host does.
+
+use std::sync::Arc;
+
+use spurdyn_fmi2::host::misuse::{self, MisuseConfig};
+use spurdyn_fmi2::host::{Fmi2Api, HostInstance, LogBook};
+use spurdyn_fmi2::{CoSimModel, Status};
+use spurdyn_fmu_drive::DriveFmu;
+use spurdyn_fmu_drive::variables::*;
+use spurdyn_model::{DriveParams, Inputs, IntegratorKind, Simulation};
+use spurdyn_scenario::Scenario;
+use spurdyn_tests::{load, resource_location};
+
+const ID: &str = DriveFmu::MODEL_IDENTIFIER;
+
+fn instantiate<'a>(api: &'a Fmi2Api, log: &LogBook, name: &str) -> HostInstance<'a> {
+    HostInstance::instantiate(
+        api,
+        name,
+        DriveFmu::GUID,
+        Some(&resource_location(ID)),
+        &log.callbacks(),
+        false,
+    )
+    .unwrap_or_else(|| panic!("instantiate returned NULL: {:?}", log.take()))
+}
+
+/// The outputs the comparison reads, as (real references, integer references).
+fn output_refs() -> (Vec<u32>, Vec<u32>) {
+    let reals = [
+        MOTOR_ANGLE,
+        MOTOR_SPEED,
+        LOAD_ANGLE,
+        LOAD_SPEED,
+        LTE,
+        TE1,
+        TE2,
+        MESH_FORCE1,
+        MESH_FORCE2,
+        MESH_STIFFNESS1,
+        MESH_STIFFNESS2,
+    ];
+    (
+        reals.iter().map(|v| v.value_reference()).collect(),
+        [CONTACT1, CONTACT2]
+            .iter()
+            .map(|v| v.value_reference())
+            .collect(),
+    )
+}
+
+/// The load torque the host feeds at step k (a slow sine around the paper's).
+fn load_torque(k: usize) -> f64 {
+    0.05 + 0.02 * (k as f64 * 0.05).sin()
+}
+
+#[test]
+fn the_fmpy_call_sequence_reproduces_the_model_run_bit_for_bit() {
+    // The host sequence fmpy uses, with the load torque as an input changing at
+    // every communication point, against the same scenario stepped through
+    // the model crate directly: the wrapper must add nothing.
+    let fmu = load(ID).unwrap();
+    let log = LogBook::new();
+    let fmu_run = instantiate(fmu.api(), &log, "drive");
+    let ok = |s: Status| assert_eq!(s, Status::Ok, "{:?}", log.take());
+    ok(fmu_run.setup_experiment(None, 0.0, Some(1.0)));
+    ok(fmu_run.enter_initialization_mode());
+    ok(fmu_run.set_integer(&[LOAD_MODE.value_reference()], &[0]));
+    ok(fmu_run.set_real(&[LOAD_TORQUE.value_reference()], &[load_torque(0)]));
+    ok(fmu_run.exit_initialization_mode());
+
+    let scenario = Scenario::from_toml(
+        spurdyn_scenario::preset_text("paper-baseline").unwrap(),
+        "test",
+        &["load.torque={kind=\"external\"}".into()],
+    )
+    .unwrap();
+    let params = Arc::new(DriveParams::new(&scenario).unwrap());
+    let mut inputs = Inputs::nominal(&params);
+    inputs.load_torque = load_torque(0);
+    let mut direct = Simulation::at_equilibrium(params, IntegratorKind::Fast, 0.0, inputs);
+
+    let (reals, integers) = output_refs();
+    let h = 1e-3;
+    for k in 0..200 {
+        let t = k as f64 * h;
+        ok(fmu_run.set_real(&[LOAD_TORQUE.value_reference()], &[load_torque(k)]));
+        ok(fmu_run.do_step(t, h));
+        inputs.load_torque = load_torque(k);
+        direct.set_inputs(inputs);
+        direct.advance_to(t + h).unwrap();
+        let s = direct.sample();
+        let expected = [
+            s.theta0_rad,
+            s.omega0_rad_s,
+            s.theta5_rad,
+            s.omega5_rad_s,
+            s.lte_rad,
+            s.te1_m,
+            s.te2_m,
+            s.f1_n,
+            s.f2_n,
+            s.k1_n_per_m,
+            s.k2_n_per_m,
+        ];
+        let got = fmu_run.get_real(&reals).unwrap();
+        assert_eq!(
+            got.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            expected.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            "step {k}"
+        );
+        assert_eq!(
+            fmu_run.get_integer(&integers).unwrap(),
+            vec![i32::from(s.contact1), i32::from(s.contact2)]
+        );
+    }
+    let [lte, lte_arcsec] = fmu_run
+        .get_real(&[LTE.value_reference(), LTE_ARCSEC.value_reference()])
+        .unwrap()[..]
+    else {
+        unreachable!()
+    };
+    assert_eq!(lte_arcsec, lte * 648_000.0 / std::f64::consts::PI);
+    ok(fmu_run.terminate());
+}
+
+#[test]
+fn a_serialized_state_continues_bit_for_bit_in_a_fresh_instance() {
+    let fmu = load(ID).unwrap();
+    let log = LogBook::new();
+    let (reals, _) = output_refs();
+    let start = |name: &str| {
+        let i = instantiate(fmu.api(), &log, name);
+        assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        assert_eq!(i.exit_initialization_mode(), Status::Ok);
+        i
+    };
+    let a = start("a");
+    let h = 1e-3;
+    for k in 0..30 {
+        assert_eq!(a.do_step(k as f64 * h, h), Status::Ok);
+    }
+    let bytes = a.serialize_state(a.get_state().unwrap()).unwrap();
+    let b = start("b");
+    let state = b.deserialize_state(&bytes).unwrap();
+    assert_eq!(b.set_state(state), Status::Ok, "{:?}", log.take());
+    for k in 30..60 {
+        let t = k as f64 * h;
+        assert_eq!(a.do_step(t, h), Status::Ok);
+        assert_eq!(b.do_step(t, h), Status::Ok);
+        let (ra, rb) = (a.get_real(&reals).unwrap(), b.get_real(&reals).unwrap());
+        assert_eq!(
+            ra.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            rb.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+        );
+    }
+}
+
+#[test]
+fn bad_parameters_fail_initialisation_with_the_key_named() {
+    let fmu = load(ID).unwrap();
+    let log = LogBook::new();
+    type Set = Box<dyn Fn(&HostInstance) -> Status>;
+    let cases: [(&str, Set); 3] = [
+        (
+            "drive_mode = 9 is out of range: allowed 0 to 2",
+            Box::new(|i| i.set_integer(&[DRIVE_MODE.value_reference()], &[9])),
+        ),
+        (
+            "pair2.normal_backlash_um",
+            Box::new(|i| i.set_real(&[BACKLASH2.value_reference()], &[-2e-6])),
+        ),
+        (
+            "no-such-preset",
+            Box::new(|i| i.set_string(&[SCENARIO.value_reference()], &["no-such-preset"])),
+        ),
+    ];
+    for (expected, set) in cases {
+        let i = instantiate(fmu.api(), &log, "bad");
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        assert_eq!(set(&i), Status::Ok);
+        assert_eq!(i.exit_initialization_mode(), Status::Error);
+        let messages: Vec<String> = log.take().into_iter().map(|r| r.message).collect();
+        assert!(
+            messages.iter().any(|m| m.contains(expected)),
+            "{expected}: {messages:?}"
+        );
+    }
+}
+
+#[test]
+fn ten_thousand_random_calls_never_crash_and_illegal_ones_return_error() {
+    let fmu = load(ID).unwrap();
+    let config = MisuseConfig {
+        resource_location: Some(resource_location(ID)),
+        ..MisuseConfig::new(0x5eed_2026, 10_000)
+    };
+    #[allow(unsafe_code)]
+    // SAFETY: the drive FMU is built on spurdyn-fmi2, whose registry checks
+    // every component and state handle the driver passes.
+    let report = unsafe { misuse::run(fmu.api(), DriveFmu::GUID, TABLE, &config) };
+    assert!(
+        report.violations.is_empty(),
+        "{:#?}",
+        &report.violations[..report.violations.len().min(20)]
+    );
+    assert!(report.calls >= 10_000);
+    let illegal: usize = report.counts.values().map(|c| c.illegal).sum();
+    let legal: usize = report.counts.values().map(|c| c.legal).sum();
+    assert!(
+        illegal > 1000 && legal > 1000,
+        "{legal} legal, {illegal} illegal"
+    );
+}
+
+/// Runs the leak loop for `cycles` life cycles under valgrind; returns the
+/// bytes still reachable at exit.
+fn under_valgrind(cycles: usize) -> u64 {
+    // valgrind is part of the test set-up (.ci/run installs it); without it
+    // this test fails and says so rather than passing silently.
+    let out = std::process::Command::new("valgrind")
+        .args([
+            "--leak-check=full",
+            "--errors-for-leak-kinds=definite,indirect",
+            "--error-exitcode=97",
+            env!("CARGO_BIN_EXE_fmu-leak-loop"),
+            &cycles.to_string(),
+        ])
+        .output()
+        .expect("valgrind is needed for the leak test (apt-get install valgrind)");
+    let report = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.success(),
+        "valgrind found leaks or errors ({}):\n{report}",
+        out.status
+    );
+    // "still reachable: 5,257 bytes in 12 blocks" (absent when nothing is).
+    report
+        .lines()
+        .find_map(|l| l.split("still reachable: ").nth(1))
+        .and_then(|rest| rest.split(" bytes").next())
+        .map_or(0, |n| n.replace(',', "").parse().unwrap_or(u64::MAX))
+}
+
+#[test]
+fn instantiate_step_free_cycles_leak_nothing_under_valgrind() {
+    // No memory lost, and none piling up where it stays reachable (a registry
+    // that forgot to drop freed instances): one cycle and four end alike.
+    let (one, four) = (under_valgrind(1), under_valgrind(4));
+    assert_eq!(one, four, "reachable memory grows with life cycles");
+}

@@ -1,0 +1,113 @@
+//! `cargo xtask fmu`: builds each FMU crate in release and packages it as an
+//! FMI 2.0 archive under `target/fmu/`.
+//!
+//! Layout of `<Id>.fmu` (and of the unpacked `target/fmu/<Id>/` beside it, which
+//! the Rust host tests load): `modelDescription.xml`,
+//! `binaries/linux64/<Id>.so`, `documentation/index.html`,
+//! `documentation/licenses/license.txt`. The XML and the HTML are written by the
+//! FMU crate's own `-files` binary from the variable table the library is
+//! built from, so the description cannot drift from the binary.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use crate::{cargo, root};
+
+/// One FMU crate of `fmu/`.
+struct Fmu {
+    /// Cargo package.
+    package: &'static str,
+    /// `modelIdentifier`: the archive's and the shared library's name.
+    identifier: &'static str,
+}
+
+/// The FMUs of the workspace.
+const FMUS: &[Fmu] = &[Fmu {
+    package: "spurdyn-fmu-drive",
+    identifier: "SpurDynDrive",
+}];
+
+/// Builds and packages every FMU; returns the archives' paths.
+pub fn package_all() -> Result<Vec<PathBuf>, String> {
+    let mut args = vec!["build", "--release"];
+    for fmu in FMUS {
+        args.extend(["-p", fmu.package]);
+    }
+    cargo(&args)?;
+    FMUS.iter().map(package).collect()
+}
+
+/// Packages one built FMU.
+fn package(fmu: &Fmu) -> Result<PathBuf, String> {
+    let root = root();
+    let release = root.join("target").join("release");
+    let out = root.join("target").join("fmu");
+    let staging = out.join(fmu.identifier);
+    if staging.exists() {
+        std::fs::remove_dir_all(&staging)
+            .map_err(|e| format!("cannot clear {}: {e}", staging.display()))?;
+    }
+    let binaries = staging.join("binaries").join("linux64");
+    let licenses = staging.join("documentation").join("licenses");
+    for dir in [&binaries, &licenses] {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    }
+    let generator = release.join(format!("{}-files", fmu.package));
+    crate::run(&generator.to_string_lossy(), &[&staging.to_string_lossy()])?;
+    let library = release.join(format!("lib{}.so", fmu.package.replace('-', "_")));
+    copy(&library, &binaries.join(format!("{}.so", fmu.identifier)))?;
+    copy(&root.join("LICENSE"), &licenses.join("license.txt"))?;
+    let archive = out.join(format!("{}.fmu", fmu.identifier));
+    zip_directory(&staging, &archive)?;
+    eprintln!("xtask: wrote {}", archive.display());
+    Ok(archive)
+}
+
+fn copy(from: &Path, to: &Path) -> Result<(), String> {
+    std::fs::copy(from, to)
+        .map(|_| ())
+        .map_err(|e| format!("cannot copy {} to {}: {e}", from.display(), to.display()))
+}
+
+/// Every file under `directory`, relative, sorted (a reproducible archive).
+fn files(directory: &Path) -> Result<Vec<PathBuf>, String> {
+    let mut found = Vec::new();
+    let mut pending = vec![directory.to_path_buf()];
+    while let Some(dir) = pending.pop() {
+        let entries =
+            std::fs::read_dir(&dir).map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
+        for entry in entries {
+            let path = entry.map_err(|e| e.to_string())?.path();
+            if path.is_dir() {
+                pending.push(path);
+            } else if let Ok(relative) = path.strip_prefix(directory) {
+                found.push(relative.to_path_buf());
+            }
+        }
+    }
+    found.sort();
+    Ok(found)
+}
+
+/// Zips `directory`'s files into `archive` (deflate, forward slashes).
+fn zip_directory(directory: &Path, archive: &Path) -> Result<(), String> {
+    let fail = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", archive.display());
+    let file = std::fs::File::create(archive).map_err(|e| fail(&e))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .unix_permissions(0o644);
+    for relative in files(directory)? {
+        let name = relative
+            .components()
+            .map(|c| c.as_os_str().to_string_lossy())
+            .collect::<Vec<_>>()
+            .join("/");
+        let bytes = std::fs::read(directory.join(&relative)).map_err(|e| fail(&e))?;
+        zip.start_file(name, options).map_err(|e| fail(&e))?;
+        zip.write_all(&bytes).map_err(|e| fail(&e))?;
+    }
+    zip.finish().map_err(|e| fail(&e))?;
+    Ok(())
+}
