@@ -27,23 +27,6 @@ fn floor(x: f64) -> f64 {
     if t > x { t - 1.0 } else { t }
 }
 
-/// `n.rem_euclid(m)` for |n| < 2^52 through a floating-point quotient: the
-/// integer division it replaces costs tens of cycles, and the model's inner
-/// loop needs two per mesh and evaluation.
-#[inline]
-fn modulo(n: i64, m: u32) -> u32 {
-    let m = i64::from(m);
-    let r = n - floor(n as f64 / m as f64) as i64 * m;
-    // The rounded quotient can be one off either way.
-    (if r < 0 {
-        r + m
-    } else if r >= m {
-        r - m
-    } else {
-        r
-    }) as u32
-}
-
 /// Where a pair is in its mesh cycle.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct MeshPosition {
@@ -153,8 +136,9 @@ impl MeshMap {
         let mut out = ActiveSlots::default();
         // Tooth numbers of slot 0, then one fewer per slot with wrap-around (two
         // integer divisions per call instead of two per slot).
-        let mut pinion = modulo(pos.cycle, self.teeth_pinion);
-        let mut wheel = modulo(pos.cycle + i64::from(self.wheel_offset), self.teeth_wheel);
+        let mut pinion = pos.cycle.rem_euclid(i64::from(self.teeth_pinion)) as u32;
+        let mut wheel = (pos.cycle + i64::from(self.wheel_offset))
+            .rem_euclid(i64::from(self.teeth_wheel)) as u32;
         for k in 0..MAX_SLOTS {
             let s = self.contact_start + (pos.fraction + k as f64) * self.base_pitch;
             if s > self.contact_end {
@@ -179,30 +163,5 @@ impl MeshMap {
             };
         }
         out
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::modulo;
-
-    #[test]
-    fn modulo_equals_the_integer_remainder() {
-        // Around zero, around multiples of the modulus and near the 2^52 limit,
-        // where the floating-point quotient rounds.
-        for m in [1u32, 18, 90, 360, 10_000] {
-            let big = (1i64 << 52) - 1;
-            let probes = (-1000..1000)
-                .chain((-3..=3).map(|k| k * i64::from(m) - 1))
-                .chain((-3..=3).map(|k| big - k * i64::from(m)))
-                .chain((-3..=3).map(|k| -big + k));
-            for n in probes {
-                assert_eq!(
-                    i64::from(modulo(n, m)),
-                    n.rem_euclid(i64::from(m)),
-                    "{n} mod {m}"
-                );
-            }
-        }
     }
 }
