@@ -4,12 +4,21 @@
 //! JSON; `main` only parses arguments, prints, and turns errors into a message
 //! and a non-zero exit status (no panics on user input).
 
+mod batch;
+mod batch_charts;
+mod figures;
 mod geometry;
+mod merge;
 mod modes;
+mod montecarlo;
 mod params;
 mod plot;
+mod plot_cmd;
+mod progress;
+mod run;
 mod simulate;
 mod stiffness;
+mod sweep;
 mod tolerance;
 
 use std::io::Write;
@@ -37,11 +46,19 @@ enum Command {
     /// Dynamic run: DIR/timeseries.csv and DIR/summary.json.
     Simulate(simulate::SimulateArgs),
     /// Static TE over the run's input angles, same files as simulate.
-    Static(simulate::RunArgs),
+    Static(simulate::StaticArgs),
     /// Natural frequencies of the linearised drive.
     Modes(modes::ModesArgs),
     /// The fully resolved parameters (JSON).
     Params(params::ParamsArgs),
+    /// Overlay a column of several runs' CSV files in one chart.
+    Plot(plot_cmd::PlotArgs),
+    /// Vary one scenario key (or a grid of two) over many runs, in parallel.
+    Sweep(sweep::SweepArgs),
+    /// Metrics over many gear sets with independently drawn error phases.
+    Montecarlo(montecarlo::MonteCarloArgs),
+    /// Join the directories of a sharded sweep or Monte Carlo.
+    Merge(merge::MergeArgs),
 }
 
 /// The scenario options shared by every scenario-based subcommand.
@@ -77,6 +94,10 @@ fn main() -> ExitCode {
         Command::Static(args) => simulate::static_te(args),
         Command::Modes(args) => modes::run(args),
         Command::Params(args) => params::run(args),
+        Command::Plot(args) => plot_cmd::run(args),
+        Command::Sweep(args) => sweep::run(args),
+        Command::Montecarlo(args) => montecarlo::run(args),
+        Command::Merge(args) => merge::run(args),
     };
     match result {
         Ok(text) => {

@@ -1,0 +1,144 @@
+//! Batches of runs, the engine under `sweep` and `montecarlo`: a manifest of
+//! cases, run in parallel (rayon), each writing its own outputs under
+//! `DIR/cases/<id>/` and one CSV row that is appended the moment it finishes
+//! (an interrupted batch keeps what it finished; `--resume` skips it), then
+//! the rows sorted by case and the batch's summary files.
+//!
+//! Shards: `--shard I/N` runs the cases whose index is `I-1` modulo `N` and
+//! writes only their rows; `spurdyn merge` joins shard directories into the
+//! files one unsharded run writes. Cases are fully determined by the manifest
+//! (scenario, overrides, seeds), so results do not depend on the thread count,
+//! the shard split or the machine.
+
+pub mod manifest;
+pub mod rows;
+
+use std::path::Path;
+use std::sync::Mutex;
+
+use rayon::prelude::*;
+
+use crate::progress::Progress;
+use crate::run::{self, Mode};
+use manifest::{Case, Manifest};
+use rows::{Row, RowFile};
+
+/// How a batch is run (not part of what it computes).
+#[derive(Debug, Clone, Copy)]
+pub struct Execution {
+    /// Worker threads (None: all cores).
+    pub threads: Option<usize>,
+    /// Skip cases whose rows the directory already holds.
+    pub resume: bool,
+    /// No progress bar.
+    pub quiet: bool,
+    /// Stop after this many newly finished cases, as an interruption would
+    /// (hidden option for the resume tests).
+    pub stop_after: Option<usize>,
+}
+
+/// Runs one case: its outputs under `dir/cases/<id>/` and its row.
+fn run_case(manifest: &Manifest, mode: Mode, case: &Case, dir: &Path) -> Row {
+    let result =
+        run::resolve(&manifest.scenario, &case.sets(manifest), manifest.t_end).and_then(|p| {
+            let output = run::execute(&p, mode, &|_| {})?;
+            run::write(
+                &dir.join("cases").join(&case.id),
+                &manifest.scenario,
+                &p,
+                mode,
+                &output,
+            )?;
+            Ok(output.metrics)
+        });
+    Row::new(case, result)
+}
+
+/// Checks that the cases can be built at all: when every case's scenario is
+/// rejected the batch's definition is wrong (an unknown key, say), which is
+/// the user's error to hear at once; a few rejected values are recorded as
+/// failed rows instead.
+fn check_definition(manifest: &Manifest) -> Result<(), String> {
+    let mut first_error = None;
+    for case in &manifest.cases {
+        match spurdyn_scenario::Scenario::load(&manifest.scenario, &case.sets(manifest)) {
+            Ok(_) => return Ok(()),
+            Err(e) if first_error.is_none() => first_error = Some(e.to_string()),
+            Err(_) => {}
+        }
+    }
+    Err(format!(
+        "{}: no case builds a valid scenario: {}",
+        manifest.definition_option(),
+        first_error.unwrap_or_else(|| "there are no cases".into())
+    ))
+}
+
+/// Runs `manifest` (this shard of it) into `dir`; returns the rows of the
+/// shard's cases, sorted. The rows file is complete and sorted afterwards.
+pub fn run(manifest: &Manifest, dir: &Path, execution: Execution) -> Result<Vec<Row>, String> {
+    let mode = manifest.mode()?;
+    check_definition(manifest)?;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| format!("cannot create --out {}: {e}", dir.display()))?;
+    let mine = manifest.shard_cases();
+    let file = RowFile::new(dir, manifest);
+    let done = if execution.resume {
+        manifest.check_resumable(dir)?;
+        file.read_finished(manifest)?
+    } else {
+        file.start()?;
+        Vec::new()
+    };
+    manifest.write(dir)?;
+    let todo: Vec<&Case> = mine
+        .iter()
+        .filter(|c| !done.iter().any(|r| r.case == c.id))
+        .copied()
+        .collect();
+    let file = Mutex::new(file);
+    let progress = Progress::cases(todo.len(), execution.quiet);
+    let finished = std::sync::atomic::AtomicUsize::new(0);
+    let work = || {
+        todo.par_iter().try_for_each(|case| {
+            if execution
+                .stop_after
+                .is_some_and(|n| finished.load(std::sync::atomic::Ordering::SeqCst) >= n)
+            {
+                return Err("stopped".to_string());
+            }
+            let row = run_case(manifest, mode, case, dir);
+            file.lock()
+                .map_err(|_| "the rows file lock was poisoned".to_string())?
+                .append(&row)?;
+            finished.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+            progress.case_done();
+            Ok(())
+        })
+    };
+    let outcome = match execution.threads {
+        None => work(),
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| format!("--threads {n}: {e}"))?
+            .install(work),
+    };
+    progress.finish();
+    let file = file
+        .into_inner()
+        .map_err(|_| "the rows file lock was poisoned".to_string())?;
+    if let Err(e) = outcome {
+        return Err(if e == "stopped" {
+            format!(
+                "stopped after {} cases as asked (--stop-after); --resume continues",
+                finished.into_inner()
+            )
+        } else {
+            e
+        });
+    }
+    let rows = file.read_finished(manifest)?;
+    file.rewrite_sorted(&rows)?;
+    Ok(rows)
+}

@@ -1,0 +1,254 @@
+//! One run of a scenario, shared by `simulate`, `static`, `sweep` and
+//! `montecarlo`: resolve, integrate (or solve the static TE), write the run's
+//! files (`timeseries.csv`, `summary.json`, the figures) and report metrics.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::sync::Arc;
+use std::time::Instant;
+
+use clap::{Args, ValueEnum};
+use serde::Serialize;
+use spurdyn_model::integrator::Stats;
+use spurdyn_model::metrics::{Metrics, metrics};
+use spurdyn_model::simulation::sample_of;
+use spurdyn_model::{DriveParams, Inputs, IntegratorKind, Sample, Simulation};
+
+/// Integrator choice on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Integrator {
+    /// Two-stage Rosenbrock (ROS2), steps up to 100 us over the stiff modes.
+    Fast,
+    /// Adaptive Dormand-Prince 5(4) with event location.
+    Reference,
+}
+
+/// The options of a dynamic run, the same for `simulate`, `sweep` and
+/// `montecarlo`.
+#[derive(Debug, Clone, Args)]
+pub struct DynamicArgs {
+    /// Simulated time (s); overrides run.t_end_s.
+    #[arg(long)]
+    pub t_end: Option<f64>,
+    /// Time integrator.
+    #[arg(long, value_enum, default_value = "reference")]
+    pub integrator: Integrator,
+    /// Multiplier of the reference integrator's tolerances (convergence studies).
+    #[arg(long, default_value_t = 1.0)]
+    pub tolerance_scale: f64,
+}
+
+impl DynamicArgs {
+    /// The integrator, with `--tolerance-scale` checked.
+    pub fn kind(&self) -> Result<IntegratorKind, String> {
+        if !(self.tolerance_scale.is_finite() && self.tolerance_scale > 0.0) {
+            return Err(format!(
+                "--tolerance-scale {} must be a positive number",
+                self.tolerance_scale
+            ));
+        }
+        Ok(match self.integrator {
+            Integrator::Fast => IntegratorKind::Fast,
+            Integrator::Reference => IntegratorKind::Reference {
+                tolerance_scale: self.tolerance_scale,
+            },
+        })
+    }
+}
+
+/// What is computed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Mode {
+    /// A time integration with this integrator.
+    Dynamic(IntegratorKind),
+    /// The loaded static TE at the input angles of the nominal speed.
+    Static,
+}
+
+impl Mode {
+    /// The name written to `summary.json`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Mode::Dynamic(kind) => kind.name(),
+            Mode::Static => "static",
+        }
+    }
+}
+
+/// Loads `source` with `sets` (and `--t-end` as `run.t_end_s`) and resolves it.
+pub fn resolve(
+    source: &str,
+    sets: &[String],
+    t_end: Option<f64>,
+) -> Result<Arc<DriveParams>, String> {
+    let mut sets = sets.to_vec();
+    if let Some(t) = t_end {
+        sets.push(format!("run.t_end_s={t:e}"));
+    }
+    let scenario = spurdyn_scenario::Scenario::load(source, &sets).map_err(|e| e.to_string())?;
+    DriveParams::new(&scenario)
+        .map(Arc::new)
+        .map_err(|e| e.to_string())
+}
+
+/// A finished run.
+pub struct Run {
+    /// Output samples at the scenario's output rate.
+    pub samples: Vec<Sample>,
+    /// Integrator counters (dynamic runs).
+    pub stats: Option<Stats>,
+    /// Wall time of the computation (s).
+    pub wall_s: f64,
+    /// Metrics over the analysis window.
+    pub metrics: Metrics,
+}
+
+fn output_times(p: &DriveParams) -> impl Iterator<Item = f64> + '_ {
+    let n = (p.t_end * p.output_rate).round() as u64;
+    (0..=n).map(move |k| k as f64 / p.output_rate)
+}
+
+/// Computes a run of `p`; `progress` gets the simulated time after each output
+/// sample (for progress bars).
+pub fn execute(p: &Arc<DriveParams>, mode: Mode, progress: &dyn Fn(f64)) -> Result<Run, String> {
+    let start = Instant::now();
+    let (samples, stats) = match mode {
+        Mode::Dynamic(kind) => {
+            let mut sim = Simulation::new(p.clone(), kind);
+            let mut samples = Vec::with_capacity((p.t_end * p.output_rate) as usize + 1);
+            for t in output_times(p) {
+                sim.advance_to(t).map_err(|e| e.to_string())?;
+                samples.push(sim.sample());
+                progress(t);
+            }
+            (samples, Some(sim.stats()))
+        }
+        Mode::Static => {
+            if p.omega_ref == 0.0 {
+                return Err("static TE sweeps the input angle at the nominal speed: drive.speed_rev_s must be non-zero (a torque drive has none)".into());
+            }
+            let inputs = Inputs {
+                motor_torque: 0.0,
+                load_torque: 0.0,
+                omega_ref: p.omega_ref,
+            };
+            let samples = output_times(p)
+                .map(|t| {
+                    let y = p.initial_state(p.omega_ref * t, p.omega_ref, 0.0);
+                    sample_of(p, t, &y, &inputs)
+                })
+                .collect();
+            (samples, None)
+        }
+    };
+    let wall_s = start.elapsed().as_secs_f64();
+    let metrics = metrics(p, &samples, p.settle, p.t_end, p.output_rate)
+        .map_err(|e| format!("metrics: {e}"))?;
+    Ok(Run {
+        samples,
+        stats,
+        wall_s,
+        metrics,
+    })
+}
+
+/// `summary.json`.
+#[derive(Serialize)]
+struct Summary<'a> {
+    scenario: &'a str,
+    integrator: &'a str,
+    t_end_s: f64,
+    #[serde(flatten)]
+    metrics: &'a Metrics,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    counters: Option<Counters>,
+}
+
+/// The integrator's counters in `summary.json` (dynamic runs).
+#[derive(Serialize)]
+struct Counters {
+    steps: u64,
+    rejected_steps: u64,
+    rhs_evals: u64,
+    events: u64,
+    contact_changes: [u64; 2],
+    jacobians: u64,
+    factorizations: u64,
+    wall_time_s: f64,
+    ns_per_rhs_eval: f64,
+}
+
+/// The columns of `timeseries.csv`.
+pub const COLUMNS: &str = "t_s,theta0_rad,theta5_rad,omega0_rad_s,omega5_rad_s,lte_rad,te1_m,te2_m,f1_n,f2_n,k1_n_per_m,k2_n_per_m,e1_m,e2_m,contact1,contact2,m0_nm,m5_nm";
+
+fn write_timeseries(path: &Path, samples: &[Sample]) -> Result<(), String> {
+    let mut out = String::with_capacity(200 * samples.len());
+    out.push_str(COLUMNS);
+    out.push('\n');
+    for s in samples {
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            s.t_s,
+            s.theta0_rad,
+            s.theta5_rad,
+            s.omega0_rad_s,
+            s.omega5_rad_s,
+            s.lte_rad,
+            s.te1_m,
+            s.te2_m,
+            s.f1_n,
+            s.f2_n,
+            s.k1_n_per_m,
+            s.k2_n_per_m,
+            s.e1_m,
+            s.e2_m,
+            s.contact1,
+            s.contact2,
+            s.m0_nm,
+            s.m5_nm
+        );
+    }
+    std::fs::write(path, out).map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// Writes `dir/timeseries.csv`, `dir/summary.json` and the figures of `run`.
+pub fn write(
+    dir: &Path,
+    scenario: &str,
+    p: &DriveParams,
+    mode: Mode,
+    run: &Run,
+) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    write_timeseries(&dir.join("timeseries.csv"), &run.samples)?;
+    let counters = run.stats.map(|s| Counters {
+        steps: s.steps,
+        rejected_steps: s.rejected,
+        rhs_evals: s.rhs_evaluations,
+        events: s.events,
+        contact_changes: s.contact_changes,
+        jacobians: s.jacobians,
+        factorizations: s.factorizations,
+        wall_time_s: run.wall_s,
+        ns_per_rhs_eval: run.wall_s * 1e9 / s.rhs_evaluations.max(1) as f64,
+    });
+    let json = crate::to_json(&Summary {
+        scenario,
+        integrator: mode.name(),
+        t_end_s: p.t_end,
+        metrics: &run.metrics,
+        counters,
+    })?;
+    let path = dir.join("summary.json");
+    std::fs::write(&path, json).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    crate::figures::write_run_figures(dir, p, &run.samples, &run.metrics)
+}
+
+/// The one-line report of a run.
+pub fn headline(m: &Metrics) -> String {
+    format!(
+        "LTE peak-to-peak {:.4e} rad ({:.2} arcsec), RMS {:.4e} rad over [{}, {}] s",
+        m.lte_pp_rad, m.lte_pp_arcsec, m.lte_rms_rad, m.window_s[0], m.window_s[1]
+    )
+}

@@ -1,0 +1,395 @@
+//! `spurdyn sweep`, `montecarlo` and `merge` as a user runs them: thread-count
+//! independence, shards merged byte for byte, resume after an interruption,
+//! errors that name the argument, and the Monte Carlo table against a direct
+//! computation.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use spurdyn_model::DriveParams;
+use spurdyn_model::Inputs;
+use spurdyn_model::metrics::metrics;
+use spurdyn_model::simulation::sample_of;
+use spurdyn_scenario::Scenario;
+
+fn spurdyn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_spurdyn"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn ok(args: &[&str]) -> String {
+    let out = spurdyn(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+fn fails(args: &[&str]) -> String {
+    let out = spurdyn(args);
+    assert!(!out.status.success(), "{args:?} should fail");
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("spurdyn-batch-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn read(path: &Path) -> Vec<u8> {
+    std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The IE-only unloaded static TE (the kinematic TE of the index errors):
+/// cheap cases whose values a test can compute directly.
+const KINEMATIC_IE: &[&str] = &[
+    "--static",
+    "--t-end",
+    "2",
+    "--set",
+    "load.torque={kind=\"constant\",torque_nm=0.0}",
+    "--set",
+    "gear1.enable_profile_error=false",
+    "--set",
+    "gear2.enable_profile_error=false",
+    "--set",
+    "gear3.enable_profile_error=false",
+    "--set",
+    "gear4.enable_profile_error=false",
+];
+
+fn strs(v: &[String]) -> Vec<&str> {
+    v.iter().map(String::as_str).collect()
+}
+
+/// `more`'s subcommand, then the `base` options, then the rest of `more`.
+fn with<'a>(base: &[&'a str], more: &[&'a str]) -> Vec<&'a str> {
+    more[..1]
+        .iter()
+        .chain(base)
+        .chain(&more[1..])
+        .copied()
+        .collect()
+}
+
+#[test]
+fn a_sweep_is_the_same_on_one_thread_and_on_all() {
+    let (one, all) = (dir("threads-1"), dir("threads-all"));
+    for (d, threads) in [(&one, "1"), (&all, "2")] {
+        ok(&with(
+            KINEMATIC_IE,
+            &[
+                "sweep",
+                "--param",
+                "error_seed",
+                "--values",
+                "1,2,3,4,5,6",
+                "--threads",
+                threads,
+                "--quiet",
+                "--out",
+                d.to_str().unwrap(),
+            ],
+        ));
+    }
+    for file in ["sweep.csv", "batch.json", "sweep.png"] {
+        assert_eq!(read(&one.join(file)), read(&all.join(file)), "{file}");
+    }
+    let csv = String::from_utf8(read(&one.join("sweep.csv"))).unwrap();
+    assert_eq!(csv.lines().count(), 7);
+    assert!(one.join("cases/case-0005/timeseries.csv").is_file());
+}
+
+#[test]
+fn shards_merged_equal_the_unsharded_run_byte_for_byte() {
+    let args = |out: &Path, shard: Option<String>| {
+        let mut v: Vec<String> = with(
+            KINEMATIC_IE,
+            &["montecarlo", "--samples", "7", "--seed0", "11", "--quiet"],
+        )
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        v.extend(["--out".into(), out.display().to_string()]);
+        if let Some(s) = shard {
+            v.extend(["--shard".into(), s]);
+        }
+        v
+    };
+    let single = dir("single");
+    let a = args(&single, None);
+    ok(&strs(&a));
+    for n in [1, 3, 7] {
+        let mut shard_dirs = Vec::new();
+        for i in 1..=n {
+            let d = dir(&format!("shard-{n}-{i}"));
+            let a = args(&d, Some(format!("{i}/{n}")));
+            ok(&strs(&a));
+            assert!(
+                !d.join("statistics.json").exists(),
+                "a shard writes only its rows"
+            );
+            shard_dirs.push(d.display().to_string());
+        }
+        let merged = dir(&format!("merged-{n}"));
+        let mut m = vec!["merge".to_string()];
+        m.extend(shard_dirs);
+        m.extend(["--out".into(), merged.display().to_string()]);
+        ok(&strs(&m));
+        for file in [
+            "montecarlo.csv",
+            "batch.json",
+            "statistics.json",
+            "histogram.png",
+        ] {
+            assert_eq!(
+                read(&single.join(file)),
+                read(&merged.join(file)),
+                "N = {n}: {file}"
+            );
+        }
+        for k in 0..7 {
+            let ts = format!("cases/case-000{k}/timeseries.csv");
+            assert_eq!(
+                read(&single.join(&ts)),
+                read(&merged.join(&ts)),
+                "N = {n}: {ts}"
+            );
+        }
+    }
+}
+
+#[test]
+fn an_interrupted_sweep_resumes_without_recomputing_finished_cases() {
+    let (interrupted, whole) = (dir("interrupted"), dir("whole"));
+    let args = |out: &Path, extra: &[&str]| -> Vec<String> {
+        let mut v: Vec<String> = with(
+            KINEMATIC_IE,
+            &[
+                "sweep",
+                "--param",
+                "error_seed",
+                "--range",
+                "1:5:5",
+                "--threads",
+                "1",
+                "--quiet",
+            ],
+        )
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        v.extend(["--out".into(), out.display().to_string()]);
+        v.extend(extra.iter().map(|s| s.to_string()));
+        v
+    };
+    let err = fails(&strs(&args(&interrupted, &["--stop-after", "2"])));
+    assert!(err.contains("--resume"), "{err}");
+    let csv = String::from_utf8(read(&interrupted.join("sweep.csv"))).unwrap();
+    assert_eq!(
+        csv.lines().count(),
+        3,
+        "the two finished rows are kept:\n{csv}"
+    );
+    let finished_case = interrupted.join("cases/case-0000/timeseries.csv");
+    let before = std::fs::metadata(&finished_case)
+        .unwrap()
+        .modified()
+        .unwrap();
+    ok(&strs(&args(&interrupted, &["--resume"])));
+    let after = std::fs::metadata(&finished_case)
+        .unwrap()
+        .modified()
+        .unwrap();
+    assert_eq!(before, after, "a finished case is not recomputed");
+    ok(&strs(&args(&whole, &[])));
+    assert_eq!(
+        read(&interrupted.join("sweep.csv")),
+        read(&whole.join("sweep.csv"))
+    );
+    // --resume of another batch is refused.
+    let other = fails(&strs(&args(
+        &interrupted,
+        &["--resume", "--set", "error_seed=3"],
+    )));
+    assert!(other.contains("--resume"), "{other}");
+}
+
+#[test]
+fn bad_batch_arguments_name_the_argument() {
+    let out = dir("bad");
+    let o = out.to_str().unwrap();
+    let e = fails(&with(
+        KINEMATIC_IE,
+        &[
+            "sweep",
+            "--param",
+            "pair1.face_widht_mm",
+            "--values",
+            "3,4",
+            "--out",
+            o,
+        ],
+    ));
+    assert!(e.contains("--param") && e.contains("face_widht_mm"), "{e}");
+    let e = fails(&with(
+        KINEMATIC_IE,
+        &[
+            "sweep",
+            "--param",
+            "error_seed",
+            "--range",
+            "1:2:0",
+            "--out",
+            o,
+        ],
+    ));
+    assert!(e.contains("--range"), "{e}");
+    let e = fails(&with(
+        KINEMATIC_IE,
+        &[
+            "sweep",
+            "--param",
+            "error_seed",
+            "--values",
+            "1,2",
+            "--shard",
+            "3/2",
+            "--out",
+            o,
+        ],
+    ));
+    assert!(e.contains("--shard"), "{e}");
+    let e = fails(&with(
+        KINEMATIC_IE,
+        &[
+            "sweep",
+            "--param",
+            "error_seed",
+            "--values",
+            "1",
+            "--metric",
+            "speed",
+            "--out",
+            o,
+        ],
+    ));
+    assert!(e.contains("--metric") && e.contains("lte_rms_rad"), "{e}");
+    // A value the scenario rejects fails its own case only.
+    let report = ok(&with(
+        KINEMATIC_IE,
+        &[
+            "sweep",
+            "--param",
+            "pair1.normal_backlash_um",
+            "--values",
+            "10,-5",
+            "--quiet",
+            "--out",
+            o,
+        ],
+    ));
+    assert!(report.contains("(1 failed)"), "{report}");
+    let csv = String::from_utf8(read(&out.join("sweep.csv"))).unwrap();
+    let failed = csv.lines().nth(2).unwrap();
+    assert!(
+        failed.starts_with("case-0001,-5,error,") && failed.contains("normal_backlash_um"),
+        "{failed}"
+    );
+    assert!(csv.lines().nth(1).unwrap().contains(",ok,"));
+}
+
+#[test]
+fn monte_carlo_rows_are_the_directly_computed_kinematic_te() {
+    // Each row's LTE p-p is the IE-only kinematic TE of the gear set drawn
+    // from its seed; compute it here through the model crate and compare,
+    // then the statistics from those values.
+    let out = dir("mc");
+    ok(&with(
+        KINEMATIC_IE,
+        &[
+            "montecarlo",
+            "--samples",
+            "9",
+            "--seed0",
+            "40",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    ));
+    let csv = String::from_utf8(read(&out.join("montecarlo.csv"))).unwrap();
+    let mut direct = Vec::new();
+    for (k, line) in csv.lines().skip(1).enumerate() {
+        let seed = 40 + k as u64;
+        let mut sets: Vec<String> = KINEMATIC_IE
+            .windows(2)
+            .filter(|w| w[0] == "--set")
+            .map(|w| w[1].to_string())
+            .collect();
+        sets.extend(["run.t_end_s=2".to_string(), format!("error_seed={seed}")]);
+        let p = DriveParams::new(&Scenario::load("paper-baseline", &sets).unwrap()).unwrap();
+        let inputs = Inputs {
+            motor_torque: 0.0,
+            load_torque: 0.0,
+            omega_ref: p.omega_ref,
+        };
+        let n = (p.t_end * p.output_rate).round() as usize;
+        let samples: Vec<_> = (0..=n)
+            .map(|i| {
+                let t = i as f64 / p.output_rate;
+                sample_of(
+                    &p,
+                    t,
+                    &p.initial_state(p.omega_ref * t, p.omega_ref, 0.0),
+                    &inputs,
+                )
+            })
+            .collect();
+        let pp = metrics(&p, &samples, p.settle, p.t_end, p.output_rate)
+            .unwrap()
+            .lte_pp_rad;
+        let fields: Vec<&str> = line.split(',').collect();
+        assert_eq!(fields[1], seed.to_string());
+        assert_eq!(fields[3].parse::<f64>().unwrap(), pp, "seed {seed}");
+        direct.push(pp);
+    }
+    assert_eq!(direct.len(), 9);
+    let stats: serde_json::Value =
+        serde_json::from_slice(&read(&out.join("statistics.json"))).unwrap();
+    let mean = direct.iter().sum::<f64>() / 9.0;
+    let std = (direct.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / 8.0).sqrt();
+    let mut sorted = direct.clone();
+    sorted.sort_by(f64::total_cmp);
+    let s = &stats["lte_pp_rad"];
+    assert!((s["mean"].as_f64().unwrap() - mean).abs() <= 1e-15 * mean);
+    assert!((s["std"].as_f64().unwrap() - std).abs() <= 1e-12 * std);
+    assert_eq!(s["percentiles"]["p50"].as_f64().unwrap(), sorted[4]);
+    assert_eq!(s["count"], 9);
+    // Different gear sets differ: the phases are really drawn per seed.
+    assert!(sorted[8] > sorted[0] * 1.01, "{sorted:?}");
+    // Same seed0, same table.
+    let again = dir("mc-again");
+    ok(&with(
+        KINEMATIC_IE,
+        &[
+            "montecarlo",
+            "--samples",
+            "9",
+            "--seed0",
+            "40",
+            "--quiet",
+            "--out",
+            again.to_str().unwrap(),
+        ],
+    ));
+    assert_eq!(
+        read(&out.join("montecarlo.csv")),
+        read(&again.join("montecarlo.csv"))
+    );
+}
