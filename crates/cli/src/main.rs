@@ -8,6 +8,7 @@ mod batch;
 mod batch_charts;
 mod figures;
 mod geometry;
+mod init;
 mod merge;
 mod modes;
 mod montecarlo;
@@ -59,6 +60,10 @@ enum Command {
     Montecarlo(montecarlo::MonteCarloArgs),
     /// Join the directories of a sharded sweep or Monte Carlo.
     Merge(merge::MergeArgs),
+    /// Print a fully commented scenario (every key, unit and default) to start from.
+    Init(init::InitArgs),
+    /// List the built-in presets.
+    Scenarios,
 }
 
 /// The scenario options shared by every scenario-based subcommand.
@@ -98,6 +103,8 @@ fn main() -> ExitCode {
         Command::Sweep(args) => sweep::run(args),
         Command::Montecarlo(args) => montecarlo::run(args),
         Command::Merge(args) => merge::run(args),
+        Command::Init(args) => init::init(args),
+        Command::Scenarios => init::scenarios(),
     };
     match result {
         Ok(text) => {
