@@ -14,7 +14,8 @@ const USAGE: &str = "usage: cargo xtask <command>
 
 commands:
   test    formatting check, clippy (warnings are errors), package the FMUs,
-          all workspace tests, then the Python (fmpy) tests in target/venv
+          all workspace tests, the Python (fmpy) tests in target/venv, and the
+          Slurm example on a single-node cluster when slurm-wlm is installed
   fmu     build and package target/fmu/SpurDynDrive.fmu
   help    this text";
 
@@ -59,7 +60,23 @@ fn test() -> Result<(), String> {
     ])?;
     fmu::package_all()?;
     cargo(&["test", "--workspace"])?;
-    python::test()
+    python::test()?;
+    slurm()
+}
+
+/// The Slurm example (examples/slurm) against a single-node cluster started
+/// on this machine, when Slurm is installed (.ci/run installs it; it needs
+/// root to start the daemons).
+fn slurm() -> Result<(), String> {
+    if !Path::new("/usr/sbin/slurmctld").is_file() {
+        eprintln!("xtask: slurm-wlm is not installed: the Slurm example is not tested here");
+        return Ok(());
+    }
+    cargo(&["build", "--release", "-p", "spurdyn-cli"])?;
+    run(
+        "bash",
+        &["examples/slurm/local-cluster.sh", "target/release/spurdyn"],
+    )
 }
 
 fn main() -> ExitCode {
