@@ -309,10 +309,10 @@ impl DriveParams {
             LoadTorqueSpec::Linear { mean_nm } => {
                 let theta_end = omega_ref * t_end;
                 if theta_end.abs() < f64::MIN_POSITIVE {
-                    return Err(ScenarioError::Design {
+                    return Err(scenario.locate(ScenarioError::Design {
                         key: "load.torque".into(),
                         message: "a linear load needs a non-zero input speed (it is defined over the input angle of the run)".into(),
-                    });
+                    }));
                 }
                 Load::Linear {
                     mean: mean_nm,

@@ -1,13 +1,17 @@
 //! The scenario's sections as typed structs, one per TOML table.
 //!
 //! Field names are the TOML keys. Optional keys are `Option`s; every other key
-//! comes from the base scenario when the file does not give it.
+//! comes from the base scenario when the file does not give it. What users read
+//! about each key (`spurdyn init`) is in `docs.rs`; a key added here needs an
+//! entry there, or its tests fail.
 
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 use spurdyn_geometry::iso1328::Edition;
 pub use spurdyn_stiffness::{ModulusConvention, StiffnessModel};
+
+use crate::provenance::Provenance;
 
 /// A complete scenario (after merging over its base).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -46,6 +50,10 @@ pub struct Scenario {
     pub load: LoadSpec,
     /// Run length.
     pub run: RunSpec,
+    /// Where each key was written, so that errors found later (resolving the
+    /// geometry) still name the file and line; not part of the value.
+    #[serde(skip)]
+    pub(crate) provenance: Provenance,
 }
 
 /// One gear.

@@ -7,19 +7,29 @@
 //! tables merge key by key, and a table whose `kind` differs from the base's is
 //! replaced whole, so switching a load from constant to sine does not drag the
 //! constant load's keys along. Unknown keys are errors, and every error names the
-//! key (`gear2.teeth`) and, for a value out of range, the range.
+//! key (`gear2.teeth`), for a value out of range the range, and where the key was
+//! written: `my.toml:12:`, `preset paper-baseline:` or `--set gear2.teeth=3:`.
+//!
+//! [`commented_scenario`] writes a preset out with every key's unit and meaning
+//! (`spurdyn init`); the descriptions live in one table, `docs.rs`.
 //!
 //! Later layers read the typed [`Scenario`] and extend it with their own sections;
 //! the format is meant to grow by adding keys, never by changing their meaning.
 
+mod commented;
+mod docs;
 mod error;
 pub mod format;
+mod keypath;
 mod merge;
 mod presets;
+mod provenance;
 pub mod resolve;
 mod validate;
 
+pub use commented::commented_scenario;
 pub use error::ScenarioError;
 pub use format::Scenario;
+pub use merge::ROOT_PRESET;
 pub use presets::{PRESETS, preset_text};
 pub use resolve::{DriveGeometry, PairStiffness, ResolvedGear};

@@ -4,7 +4,8 @@ use std::path::Path;
 
 use toml::{Table, Value};
 
-use crate::presets::preset_text;
+use crate::presets::find_preset;
+use crate::provenance::{Layer, Provenance};
 use crate::{Scenario, ScenarioError};
 
 /// The preset every scenario ultimately starts from; it is complete by itself.
@@ -36,33 +37,53 @@ fn merge(base: &mut Table, over: Table) {
     }
 }
 
-/// The complete table of a scenario text: its base chain resolved and merged.
-fn resolved_table(text: &str, origin: &str, depth: usize) -> Result<Table, ScenarioError> {
-    let mut own = parse(text, origin)?;
-    if origin == ROOT_PRESET {
-        return Ok(own);
+/// The complete table of `layer`, its base chain resolved and merged, and the
+/// chain's layers, `layer` first and the root preset last.
+pub(crate) fn resolve_chain(layer: Layer) -> Result<(Table, Vec<Layer>), ScenarioError> {
+    resolve_at_depth(layer, 0)
+}
+
+fn resolve_at_depth(layer: Layer, depth: usize) -> Result<(Table, Vec<Layer>), ScenarioError> {
+    // Only text layers have bases; a `--set` layer is merged, never resolved.
+    let text = layer.text().unwrap_or_default();
+    let mut own = parse(text, &layer.label())?;
+    if matches!(
+        layer,
+        Layer::Preset {
+            name: ROOT_PRESET,
+            ..
+        }
+    ) {
+        return Ok((own, vec![layer]));
     }
+    let in_base = |message: String| {
+        layer.locate_at(
+            "base",
+            ScenarioError::Key {
+                key: "base".into(),
+                message,
+            },
+        )
+    };
     let base_name = match own.remove("base") {
         None => ROOT_PRESET.to_string(),
         Some(Value::String(name)) => name,
         Some(other) => {
-            return Err(ScenarioError::Key {
-                origin: origin.to_string(),
-                key: "base".into(),
-                message: format!("expected a preset name (a string), found {other}"),
-            });
+            return Err(in_base(format!(
+                "expected a preset name (a string), found {other}"
+            )));
         }
     };
     if depth >= MAX_BASE_DEPTH {
-        return Err(ScenarioError::Key {
-            origin: origin.to_string(),
-            key: "base".into(),
-            message: format!("more than {MAX_BASE_DEPTH} nested bases (a cycle?)"),
-        });
+        return Err(in_base(format!(
+            "more than {MAX_BASE_DEPTH} nested bases (a cycle?)"
+        )));
     }
-    let mut table = resolved_table(preset_text(&base_name)?, &base_name, depth + 1)?;
+    let (name, text) = find_preset(&base_name).map_err(|e| layer.locate_at("base", e))?;
+    let (mut table, mut layers) = resolve_at_depth(Layer::Preset { name, text }, depth + 1)?;
     merge(&mut table, own);
-    Ok(table)
+    layers.insert(0, layer);
+    Ok((table, layers))
 }
 
 /// Parses the value of a `--set key=value`: TOML syntax (`19`, `0.5`, `"pem"`,
@@ -75,63 +96,75 @@ fn parse_set_value(raw: &str) -> Value {
         .unwrap_or_else(|| Value::String(raw.to_string()))
 }
 
-fn set(table: &mut Table, assignment: &str) -> Result<(), ScenarioError> {
-    let bad = |message: String| ScenarioError::Key {
-        origin: "--set".into(),
-        key: assignment.into(),
-        message,
+/// The layer of one `--set KEY=VALUE`: the table it merges in.
+fn set_layer(assignment: &str) -> Result<Layer, ScenarioError> {
+    let bad = |key: &str, message: &str| ScenarioError::Located {
+        origin: format!("--set {assignment}"),
+        line: None,
+        error: Box::new(ScenarioError::Key {
+            key: key.to_string(),
+            message: message.to_string(),
+        }),
     };
     let (key, raw) = assignment
         .split_once('=')
-        .ok_or_else(|| bad("expected KEY=VALUE, e.g. pair1.face_width_mm=4".into()))?;
-    let path: Vec<&str> = key.trim().split('.').collect();
-    if path.iter().any(|p| p.is_empty()) {
-        return Err(bad("empty key segment".into()));
+        .ok_or_else(|| bad(assignment, "expected KEY=VALUE, e.g. pair1.face_width_mm=4"))?;
+    let key = key.trim();
+    let path: Vec<&str> = key.split('.').collect();
+    let Some((last, parents)) = path.split_last().filter(|_| !path.contains(&"")) else {
+        return Err(bad(key, "empty key segment"));
+    };
+    // Built from the leaf outwards: `a.b = v` is `{ a = { b = v } }`.
+    let mut table = Table::from_iter([(last.to_string(), parse_set_value(raw.trim()))]);
+    for segment in parents.iter().rev() {
+        table = Table::from_iter([(segment.to_string(), Value::Table(table))]);
     }
-    let mut over = Table::new();
-    let mut cursor = &mut over;
-    for segment in &path[..path.len() - 1] {
-        cursor = cursor
-            .entry(segment.to_string())
-            .or_insert_with(|| Value::Table(Table::new()))
-            .as_table_mut()
-            .expect("just inserted a table");
-    }
-    cursor.insert(
-        path[path.len() - 1].to_string(),
-        parse_set_value(raw.trim()),
-    );
-    merge(table, over);
-    Ok(())
+    Ok(Layer::Set {
+        assignment: assignment.to_string(),
+        table,
+    })
 }
 
-fn deserialize(table: Table, origin: &str) -> Result<Scenario, ScenarioError> {
+/// The field serde names in an unknown-field message (``unknown field `x`, ...``).
+fn unknown_field(message: &str) -> Option<&str> {
+    message
+        .strip_prefix("unknown field `")
+        .and_then(|rest| rest.split_once('`'))
+        .map(|(field, _)| field)
+}
+
+fn deserialize(table: Table) -> Result<Scenario, ScenarioError> {
     serde_path_to_error::deserialize(Value::Table(table)).map_err(|e| {
-        let key = e.path().to_string();
-        ScenarioError::Key {
-            origin: origin.to_string(),
-            key,
-            message: e.into_inner().to_string(),
-        }
+        let path = e.path().to_string();
+        let message = e.into_inner().message().to_string();
+        // Inside a `kind`-tagged table serde reports the table, not the key:
+        // name the unknown key itself, so it can be found in the text.
+        let key = match (path.as_str(), unknown_field(&message)) {
+            (".", Some(field)) => field.to_string(),
+            (table, Some(field)) if table.rsplit('.').next() != Some(field) => {
+                format!("{table}.{field}")
+            }
+            _ => path,
+        };
+        ScenarioError::Key { key, message }
     })
 }
 
 impl Scenario {
     /// A built-in preset by name.
     pub fn preset(name: &str) -> Result<Self, ScenarioError> {
-        Self::from_toml(preset_text(name)?, name, &[])
+        let (name, text) = find_preset(name)?;
+        Self::from_layer(Layer::Preset { name, text }, &[])
     }
 
     /// A scenario from TOML text; `origin` names it in errors. `sets` are
     /// `KEY=VALUE` overrides applied last.
     pub fn from_toml(text: &str, origin: &str, sets: &[String]) -> Result<Self, ScenarioError> {
-        let mut table = resolved_table(text, origin, 0)?;
-        for assignment in sets {
-            set(&mut table, assignment)?;
-        }
-        let scenario = deserialize(table, origin)?;
-        scenario.validate()?;
-        Ok(scenario)
+        let layer = Layer::Text {
+            origin: origin.to_string(),
+            text: text.into(),
+        };
+        Self::from_layer(layer, sets)
     }
 
     /// `source` is a preset name or the path of a TOML file.
@@ -143,8 +176,8 @@ impl Scenario {
             })?;
             Self::from_toml(&text, source, sets)
         } else {
-            match preset_text(source) {
-                Ok(text) => Self::from_toml(text, source, sets),
+            match find_preset(source) {
+                Ok((name, text)) => Self::from_layer(Layer::Preset { name, text }, sets),
                 Err(_) if source.ends_with(".toml") || source.contains('/') => {
                     Err(ScenarioError::Io {
                         origin: source.into(),
@@ -154,5 +187,29 @@ impl Scenario {
                 Err(unknown) => Err(unknown),
             }
         }
+    }
+
+    fn from_layer(layer: Layer, sets: &[String]) -> Result<Self, ScenarioError> {
+        let (mut table, mut layers) = resolve_chain(layer)?;
+        for assignment in sets {
+            let set = set_layer(assignment)?;
+            if let Layer::Set { table: over, .. } = &set {
+                merge(&mut table, over.clone());
+            }
+            // The last override wins, so it is searched first.
+            layers.insert(0, set);
+        }
+        let provenance = Provenance::new(layers);
+        let mut scenario = deserialize(table).map_err(|e| provenance.locate(e))?;
+        scenario.provenance = provenance;
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// `error` with the file and line (or preset, or `--set`) that wrote the key
+    /// it names. The scenario's own errors are located already; this is for
+    /// checks made elsewhere on its values.
+    pub fn locate(&self, error: ScenarioError) -> ScenarioError {
+        self.provenance.locate(error)
     }
 }

@@ -16,10 +16,16 @@ pub const PRESETS: [(&str, &str); 2] = [
 
 /// The TOML text of preset `name`.
 pub fn preset_text(name: &str) -> Result<&'static str, ScenarioError> {
+    find_preset(name).map(|(_, text)| text)
+}
+
+/// The preset `name`, as its static name and text (the name then outlives the
+/// caller's string, so errors and layers can keep it).
+pub(crate) fn find_preset(name: &str) -> Result<(&'static str, &'static str), ScenarioError> {
     PRESETS
         .iter()
         .find(|(n, _)| *n == name)
-        .map(|(_, text)| *text)
+        .copied()
         .ok_or_else(|| ScenarioError::UnknownPreset {
             name: name.to_string(),
             available: PRESETS

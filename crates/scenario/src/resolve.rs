@@ -90,20 +90,26 @@ impl Scenario {
             }
             return Ok(material);
         }
-        BUILTIN_MATERIALS.iter().find(|(n, _)| *n == name).map(|(_, make)| make()).ok_or_else(|| {
+        let builtin = BUILTIN_MATERIALS.iter().find(|(n, _)| *n == name);
+        builtin.map(|(_, make)| make()).ok_or_else(|| {
             let builtins: Vec<_> = BUILTIN_MATERIALS.iter().map(|(n, _)| *n).collect();
-            ScenarioError::Design {
+            let builtins = builtins.join(", ");
+            self.locate(ScenarioError::Design {
                 key: key.to_string(),
                 message: format!(
-                    "unknown material `{name}`: built-in {}, or define a [materials.{name}] table",
-                    builtins.join(", ")
+                    "unknown material `{name}`: built-in {builtins}, or define a [materials.{name}] table"
                 ),
-            }
+            })
         })
     }
 
-    /// Resolves the geometry of the drive.
+    /// Resolves the geometry of the drive; an error names the section at fault
+    /// and where it was written.
     pub fn geometry(&self) -> Result<DriveGeometry, ScenarioError> {
+        self.resolve_geometry().map_err(|e| self.locate(e))
+    }
+
+    fn resolve_geometry(&self) -> Result<DriveGeometry, ScenarioError> {
         let pair_specs = [
             (&self.pair1, &self.gear1, &self.gear2),
             (&self.pair2, &self.gear3, &self.gear4),
@@ -113,10 +119,16 @@ impl Scenario {
         for (index, (spec, pinion, wheel)) in pair_specs.into_iter().enumerate() {
             let key = format!("pair{}", index + 1);
             let pair = PairGeometry::new(&design(spec, pinion, wheel)).map_err(|e| {
-                ScenarioError::Design {
+                // The pair's gears shape it as much as its own keys do.
+                let gears = [
+                    format!("gear{}", 2 * index + 1),
+                    format!("gear{}", 2 * index + 2),
+                ];
+                let error = ScenarioError::Design {
                     key: key.clone(),
                     message: e.to_string(),
-                }
+                };
+                self.provenance.locate_among(error, &gears)
             })?;
             for (offset, (gear_spec, gear_geometry)) in
                 [(pinion, &pair.pinion), (wheel, &pair.wheel)]
@@ -156,6 +168,9 @@ impl Scenario {
         pair: &PairSpec,
     ) -> Result<ResolvedGear, ScenarioError> {
         let key = format!("gear{number}");
+        // A body or error set that does not fit is as much the gear's and its
+        // pair's doing (tooth count, module, face width) as its own.
+        let shaped_by = [key.clone(), format!("pair{}", number.div_ceil(2))];
         let material = self.material(&spec.material, &format!("{key}.material"))?;
         let face_width = mm(pair.face_width_mm);
         let shape = match spec.body {
@@ -182,15 +197,21 @@ impl Scenario {
             },
         };
         let body = GearBody::new(&shape, geometry.pitch_radius, face_width, material.density)
-            .map_err(|e| ScenarioError::Design {
-                key: format!("{key}.body"),
-                message: e.to_string(),
+            .map_err(|e| {
+                let error = ScenarioError::Design {
+                    key: format!("{key}.body"),
+                    message: e.to_string(),
+                };
+                self.provenance.locate_among(error, &shaped_by)
             })?;
 
         let errors_key = format!("{key}.errors");
-        let design_error = |message: String| ScenarioError::Design {
-            key: errors_key.clone(),
-            message,
+        let design_error = |message: String| {
+            let error = ScenarioError::Design {
+                key: errors_key.clone(),
+                message,
+            };
+            self.provenance.locate_among(error, &shaped_by)
         };
         let diameter_mm = 2.0 * geometry.pitch_radius * 1e3;
         let (amplitudes, tolerance) = spec
@@ -384,9 +405,11 @@ impl Scenario {
             StiffnessModel::Constant => MeshStiffness::pem(pair, &pem, smoothing)
                 .and_then(|m| MeshStiffness::constant(pair, m.mean(), smoothing)),
         };
-        let mesh = built.map_err(|e| ScenarioError::Design {
-            key: "mesh".into(),
-            message: e.to_string(),
+        let mesh = built.map_err(|e| {
+            self.locate(ScenarioError::Design {
+                key: "mesh".into(),
+                message: e.to_string(),
+            })
         })?;
         Ok(PairStiffness { mesh, pem, iso })
     }

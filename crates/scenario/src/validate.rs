@@ -220,8 +220,13 @@ fn shaft(prefix: &str, s: &ShaftSpec) -> Result<(), ScenarioError> {
 }
 
 impl Scenario {
-    /// Checks every value's range; the first failure names its key.
+    /// Checks every value's range; the first failure names its key and where
+    /// the key was written.
     pub fn validate(&self) -> Result<(), ScenarioError> {
+        self.check_ranges().map_err(|e| self.locate(e))
+    }
+
+    fn check_ranges(&self) -> Result<(), ScenarioError> {
         for (prefix, g) in [
             ("gear1", &self.gear1),
             ("gear2", &self.gear2),

@@ -92,12 +92,12 @@ fn a_different_kind_replaces_the_table() {
 }
 
 fn key_of(result: Result<Scenario, ScenarioError>) -> String {
-    match result {
+    match result.as_ref().map_err(ScenarioError::unlocated) {
         Err(
             ScenarioError::Key { key, .. }
             | ScenarioError::Range { key, .. }
             | ScenarioError::Design { key, .. },
-        ) => key,
+        ) => key.clone(),
         other => panic!("expected an error naming a key, got {other:?}"),
     }
 }
@@ -145,7 +145,7 @@ fn designs_that_cannot_run_name_the_pair() {
     let s = file("[gear1]\nteeth = 9\n").unwrap();
     let err = s.geometry().unwrap_err();
     assert!(
-        matches!(&err, ScenarioError::Design { key, .. } if key == "pair1"),
+        matches!(err.unlocated(), ScenarioError::Design { key, .. } if key == "pair1"),
         "{err}"
     );
     let s = file("[gear2]\nmaterial = \"unobtainium\"\n").unwrap();
@@ -225,7 +225,7 @@ fn iso1328_errors_take_the_standard_amplitudes() {
     let text = "[gear1]\nerrors = { kind = \"iso1328\", grade = 6 }\n";
     let err = file(text).unwrap().geometry().unwrap_err();
     assert!(
-        matches!(&err, ScenarioError::Design { key, .. } if key == "gear1.errors"),
+        matches!(err.unlocated(), ScenarioError::Design { key, .. } if key == "gear1.errors"),
         "{err}"
     );
     let text = "[gear1]\nerrors = { kind = \"iso1328\", grade = 6, extrapolate = true }\n";
@@ -254,7 +254,7 @@ fn measured_phases_override_the_seed_for_that_gear_only() {
         assert_eq!(measured.gears[i].phases, seeded.gears[i].phases);
     }
     assert!(matches!(
-        file("[gear2.errors]\nindex_phases_deg = [1.0, 2.0]\n"),
+        file("[gear2.errors]\nindex_phases_deg = [1.0, 2.0]\n").map_err(|e| e.unlocated().clone()),
         Err(ScenarioError::Design { .. })
     ));
 }
