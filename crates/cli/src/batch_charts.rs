@@ -32,9 +32,12 @@ fn abscissae(values: &[&str]) -> Vec<f64> {
     numbers.unwrap_or_else(|| (0..values.len()).map(|i| i as f64).collect())
 }
 
-/// `sweep.png`: the manifest's metric against the first parameter.
+/// `sweep.png`: the manifest's metric against the parameter, or a heat map
+/// over a two-parameter grid.
 pub fn sweep_chart(path: &Path, manifest: &Manifest, rows: &[Row]) -> Result<(), String> {
-    // Curves by value of the second parameter (one curve for a 1-D sweep).
+    if manifest.columns.len() == 2 {
+        return grid_chart(path, manifest, rows);
+    }
     let mut groups: Vec<(String, Vec<&Row>)> = Vec::new();
     for row in rows {
         let key = row.values.get(1).cloned().unwrap_or_default();
@@ -53,9 +56,10 @@ pub fn sweep_chart(path: &Path, manifest: &Manifest, rows: &[Row]) -> Result<(),
                 .filter_map(|(x, r)| r.metric(&manifest.metric).map(|y| (x, y)))
                 .collect();
             Series {
-                label: match manifest.columns.get(1) {
-                    Some(p2) => format!("{p2} = {key}"),
-                    None => manifest.metric.clone(),
+                label: if key.is_empty() {
+                    manifest.metric.clone()
+                } else {
+                    key.clone()
                 },
                 points,
             }
@@ -72,6 +76,44 @@ pub fn sweep_chart(path: &Path, manifest: &Manifest, rows: &[Row]) -> Result<(),
             x_label: &manifest.columns[0],
             y_label: &metric_label(&manifest.metric),
             series: &series,
+        },
+        "--out",
+    )
+}
+
+/// The distinct values of column `c` over the cases, in case order.
+fn distinct(manifest: &Manifest, c: usize) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for case in &manifest.cases {
+        if !out.contains(&case.values[c]) {
+            out.push(case.values[c].clone());
+        }
+    }
+    out
+}
+
+/// The heat map of a grid sweep.
+fn grid_chart(path: &Path, manifest: &Manifest, rows: &[Row]) -> Result<(), String> {
+    let (xs, ys) = (distinct(manifest, 0), distinct(manifest, 1));
+    let mut z = vec![vec![None; ys.len()]; xs.len()];
+    for row in rows {
+        let i = xs.iter().position(|x| *x == row.values[0]);
+        let j = ys.iter().position(|y| *y == row.values[1]);
+        if let (Some(i), Some(j)) = (i, j) {
+            z[i][j] = row.metric(&manifest.metric);
+        }
+    }
+    let title = format!("{} of {}", manifest.metric, manifest.scenario);
+    crate::heat_map::write_heat_map(
+        path,
+        &crate::heat_map::HeatMap {
+            title: &title,
+            x_label: &manifest.columns[0],
+            x_values: &xs,
+            y_label: &manifest.columns[1],
+            y_values: &ys,
+            z: &z,
+            z_label: &metric_label(&manifest.metric),
         },
         "--out",
     )

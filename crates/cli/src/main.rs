@@ -8,6 +8,7 @@ mod batch;
 mod batch_charts;
 mod figures;
 mod geometry;
+mod heat_map;
 mod init;
 mod merge;
 mod modes;

@@ -14,6 +14,9 @@ use spurdyn_model::metrics::{Metrics, metrics};
 use spurdyn_model::simulation::sample_of;
 use spurdyn_model::{DriveParams, Inputs, IntegratorKind, Sample, Simulation};
 
+use crate::figures::{AngleUnit, FigureOptions};
+use crate::plot::Scale;
+
 /// Integrator choice on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Integrator {
@@ -212,6 +215,27 @@ fn write_timeseries(path: &Path, samples: &[Sample]) -> Result<(), String> {
     std::fs::write(path, out).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
+/// How the run figures are drawn (`simulate` and `static` options).
+#[derive(Debug, Clone, Args)]
+pub struct FigureArgs {
+    /// Unit of the LTE in the figures (the CSV is always in rad).
+    #[arg(long, value_enum, default_value = "arcsec")]
+    pub lte_unit: AngleUnit,
+    /// Amplitude axis of spectrum.png.
+    #[arg(long, value_enum, default_value = "log")]
+    pub spectrum_scale: Scale,
+}
+
+impl FigureArgs {
+    /// The options of the figures.
+    pub fn options(&self) -> FigureOptions {
+        FigureOptions {
+            angle_unit: self.lte_unit,
+            spectrum_scale: self.spectrum_scale,
+        }
+    }
+}
+
 /// Writes `dir/timeseries.csv`, `dir/summary.json` and the figures of `run`.
 pub fn write(
     dir: &Path,
@@ -219,6 +243,7 @@ pub fn write(
     p: &DriveParams,
     mode: Mode,
     run: &Run,
+    figures: &FigureOptions,
 ) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     write_timeseries(&dir.join("timeseries.csv"), &run.samples)?;
@@ -242,7 +267,7 @@ pub fn write(
     })?;
     let path = dir.join("summary.json");
     std::fs::write(&path, json).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    crate::figures::write_run_figures(dir, p, &run.samples, &run.metrics)
+    crate::figures::write_run_figures(dir, p, &run.samples, &run.metrics, figures)
 }
 
 /// The one-line report of a run.

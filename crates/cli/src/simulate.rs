@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use crate::ScenarioArgs;
-use crate::run::{self, DynamicArgs, Mode};
+use crate::run::{self, DynamicArgs, FigureArgs, Mode};
 
 /// Arguments of `spurdyn static`.
 #[derive(Debug, Args)]
@@ -19,6 +19,8 @@ pub struct StaticArgs {
     /// Output directory (created if missing).
     #[arg(long)]
     out: PathBuf,
+    #[command(flatten)]
+    figures: FigureArgs,
 }
 
 /// Arguments of `spurdyn simulate`.
@@ -34,6 +36,8 @@ pub struct SimulateArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    #[command(flatten)]
+    figures: FigureArgs,
 }
 
 fn report(out: &std::path::Path, m: &spurdyn_model::metrics::Metrics) -> String {
@@ -53,7 +57,14 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, String> {
     let bar = crate::progress::Progress::time(p.t_end, args.quiet);
     let result = run::execute(&p, mode, &|t| bar.at(t))?;
     bar.finish();
-    run::write(&args.out, &s.scenario, &p, mode, &result)?;
+    run::write(
+        &args.out,
+        &s.scenario,
+        &p,
+        mode,
+        &result,
+        &args.figures.options(),
+    )?;
     Ok(report(&args.out, &result.metrics))
 }
 
@@ -63,6 +74,13 @@ pub fn static_te(args: &StaticArgs) -> Result<String, String> {
     let s = &args.scenario;
     let p = run::resolve(&s.scenario, &s.sets, args.t_end)?;
     let result = run::execute(&p, Mode::Static, &|_| {})?;
-    run::write(&args.out, &s.scenario, &p, Mode::Static, &result)?;
+    run::write(
+        &args.out,
+        &s.scenario,
+        &p,
+        Mode::Static,
+        &result,
+        &args.figures.options(),
+    )?;
     Ok(report(&args.out, &result.metrics))
 }

@@ -48,6 +48,7 @@ fn run_case(manifest: &Manifest, mode: Mode, case: &Case, dir: &Path) -> Row {
                 &p,
                 mode,
                 &output,
+                &crate::figures::FigureOptions::default(),
             )?;
             Ok(output.metrics)
         });

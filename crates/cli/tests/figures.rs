@@ -1,0 +1,243 @@
+//! The pictures as a user gets them: the figures of `simulate` and `static`,
+//! and `spurdyn plot` with its errors.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn spurdyn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_spurdyn"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A fresh directory per test (the tests run in parallel).
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("spurdyn-figures-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn text(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+/// Width and height of a PNG file, after checking its signature and that the
+/// first chunk is the header.
+fn png_size(path: &Path) -> (u32, u32) {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert!(
+        bytes.len() > 1000,
+        "{}: {} bytes",
+        path.display(),
+        bytes.len()
+    );
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{}", path.display());
+    assert_eq!(&bytes[12..16], b"IHDR", "{}", path.display());
+    let be = |at: usize| u32::from_be_bytes(bytes[at..at + 4].try_into().unwrap());
+    (be(16), be(20))
+}
+
+#[test]
+fn simulate_and_static_write_the_three_figures() {
+    let dir = temp_dir("runs");
+    for (command, extra) in [
+        ("simulate", &["--integrator", "fast", "--quiet"][..]),
+        ("static", &[][..]),
+    ] {
+        let out_dir = dir.join(command);
+        let mut args = vec![
+            command,
+            "--scenario",
+            "paper-baseline",
+            "--t-end",
+            "2",
+            "--out",
+            text(&out_dir),
+        ];
+        args.extend(extra);
+        let out = spurdyn(&args);
+        assert!(out.status.success(), "{command}: {}", stderr(&out));
+        assert_eq!(png_size(&out_dir.join("lte.png")), (1000, 600), "{command}");
+        assert_eq!(
+            png_size(&out_dir.join("spectrum.png")),
+            (1000, 600),
+            "{command}"
+        );
+        assert_eq!(
+            png_size(&out_dir.join("mesh.png")),
+            (1000, 900),
+            "{command}"
+        );
+    }
+}
+
+/// Two small runs' worth of CSV: a sine and its double, 1 kHz for 1 s.
+fn two_csv_files(dir: &Path) -> [PathBuf; 2] {
+    [1.0, 2.0].map(|scale| {
+        let mut csv = String::from("t_s,lte_rad,f1_n,contact1\n");
+        for k in 0..=1000 {
+            let t = k as f64 / 1000.0;
+            let lte = scale * 1e-4 * (std::f64::consts::TAU * 5.0 * t).sin();
+            csv.push_str(&format!("{t},{lte},{},1\n", 10.0 * scale));
+        }
+        let path = dir.join(format!("run{scale}.csv"));
+        std::fs::write(&path, csv).unwrap();
+        path
+    })
+}
+
+#[test]
+fn plot_overlays_runs_as_png_and_svg() {
+    let dir = temp_dir("plot");
+    let [a, b] = two_csv_files(&dir);
+    let png = dir.join("overlay.png");
+    let out = spurdyn(&[
+        "plot",
+        "--csv",
+        text(&a),
+        "--csv",
+        text(&b),
+        "--y",
+        "lte_rad",
+        "--labels",
+        "before,after",
+        "--out",
+        text(&png),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(png_size(&png), (1000, 600));
+
+    let svg = dir.join("overlay.svg");
+    let out = spurdyn(&[
+        "plot",
+        "--csv",
+        text(&a),
+        "--csv",
+        text(&b),
+        "--y",
+        "f1_n",
+        "--x",
+        "lte_rad",
+        "--out",
+        text(&svg),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let doc = std::fs::read_to_string(&svg).unwrap();
+    let start = doc.trim_start();
+    assert!(
+        start.starts_with("<svg") || start.starts_with("<?xml"),
+        "{}",
+        &doc[..80.min(doc.len())]
+    );
+    assert!(doc.trim_end().ends_with("</svg>"));
+    // The axis label carries the unit from the column's suffix.
+    assert!(
+        doc.contains("mesh force of pair 1 (N)"),
+        "the y label is in the SVG"
+    );
+}
+
+/// Runs `spurdyn plot` with `args`, expects a failure and returns its message.
+fn plot_error(args: &[&str]) -> String {
+    let mut all = vec!["plot"];
+    all.extend(args);
+    let out = spurdyn(&all);
+    assert!(!out.status.success(), "spurdyn {all:?} succeeded");
+    stderr(&out)
+}
+
+#[test]
+fn plot_names_an_unknown_column_and_lists_the_available_ones() {
+    let dir = temp_dir("column");
+    let [a, _] = two_csv_files(&dir);
+    let out = dir.join("x.png");
+    let e = plot_error(&["--csv", text(&a), "--y", "lte_arcsec", "--out", text(&out)]);
+    assert!(
+        e.contains("--y lte_arcsec") && e.contains("available"),
+        "{e}"
+    );
+    assert!(e.contains("t_s, lte_rad, f1_n, contact1"), "{e}");
+    let e = plot_error(&[
+        "--csv",
+        text(&a),
+        "--y",
+        "lte_rad",
+        "--x",
+        "time",
+        "--out",
+        text(&out),
+    ]);
+    assert!(e.contains("--x time"), "{e}");
+}
+
+#[test]
+fn plot_labels_must_match_the_files() {
+    let dir = temp_dir("labels");
+    let [a, b] = two_csv_files(&dir);
+    let out = dir.join("x.png");
+    let e = plot_error(&[
+        "--csv",
+        text(&a),
+        "--csv",
+        text(&b),
+        "--y",
+        "lte_rad",
+        "--labels",
+        "DTE,STE,third",
+        "--out",
+        text(&out),
+    ]);
+    assert!(
+        e.contains("--labels") && e.contains('3') && e.contains('2'),
+        "{e}"
+    );
+}
+
+#[test]
+fn plot_rejects_a_bad_output_name_and_an_unreadable_file() {
+    let dir = temp_dir("names");
+    let [a, _] = two_csv_files(&dir);
+    let e = plot_error(&["--csv", text(&a), "--y", "lte_rad", "--out", "chart.jpg"]);
+    assert!(
+        e.contains("--out") && e.contains(".png") && e.contains(".svg"),
+        "{e}"
+    );
+    let missing = dir.join("missing.csv");
+    let out = dir.join("x.png");
+    let e = plot_error(&[
+        "--csv",
+        text(&missing),
+        "--y",
+        "lte_rad",
+        "--out",
+        text(&out),
+    ]);
+    assert!(e.contains("--csv") && e.contains("missing.csv"), "{e}");
+    let e = plot_error(&[
+        "--csv",
+        text(&a),
+        "--y",
+        "f1_n",
+        "--unit",
+        "arcsec",
+        "--out",
+        text(&out),
+    ]);
+    assert!(e.contains("--unit") && e.contains("f1_n"), "{e}");
+}
+
+#[test]
+fn plot_names_a_bad_value_with_file_and_line() {
+    let dir = temp_dir("values");
+    let path = dir.join("bad.csv");
+    std::fs::write(&path, "t_s,lte_rad\n0,1e-5\n0.001,oops\n").unwrap();
+    let out = dir.join("x.png");
+    let e = plot_error(&["--csv", text(&path), "--y", "lte_rad", "--out", text(&out)]);
+    assert!(e.contains("bad.csv line 3") && e.contains("oops"), "{e}");
+}
