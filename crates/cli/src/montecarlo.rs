@@ -116,13 +116,7 @@ pub fn run(args: &MonteCarloArgs) -> Result<String, String> {
 
 /// Writes the whole batch's statistics and histogram (not for a shard) and reports.
 pub fn finish(manifest: &Manifest, rows: &[Row], dir: &Path) -> Result<String, String> {
-    let failed = rows.iter().filter(|r| r.outcome.is_err()).count();
-    let mut report = format!(
-        "{} of {} gear sets done ({failed} failed): {}",
-        rows.len(),
-        manifest.shard_cases().len(),
-        dir.join(manifest.kind.rows_file()).display()
-    );
+    let mut report = batch::summary_line(manifest, rows, dir, "gear sets");
     if manifest.shard.is_some() {
         return Ok(report);
     }

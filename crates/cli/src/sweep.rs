@@ -237,13 +237,7 @@ pub fn run(args: &SweepArgs) -> Result<String, String> {
 
 /// Writes the whole sweep's chart (not for a shard) and reports.
 pub fn finish(manifest: &Manifest, rows: &[Row], dir: &Path) -> Result<String, String> {
-    let failed = rows.iter().filter(|r| r.outcome.is_err()).count();
-    let mut report = format!(
-        "{} of {} cases done ({failed} failed): {}",
-        rows.len(),
-        manifest.shard_cases().len(),
-        dir.join(manifest.kind.rows_file()).display()
-    );
+    let mut report = batch::summary_line(manifest, rows, dir, "cases");
     if manifest.shard.is_none() {
         let chart = dir.join("sweep.png");
         crate::batch_charts::sweep_chart(&chart, manifest, rows)?;

@@ -3,21 +3,17 @@
 //! errors that name the argument, and the Monte Carlo table against a direct
 //! computation.
 
+mod common;
+
+use common::spurdyn;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use spurdyn_model::DriveParams;
 use spurdyn_model::Inputs;
 use spurdyn_model::metrics::metrics;
 use spurdyn_model::simulation::sample_of;
 use spurdyn_scenario::Scenario;
-
-fn spurdyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_spurdyn"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
 
 fn ok(args: &[&str]) -> String {
     let out = spurdyn(args);
@@ -36,9 +32,7 @@ fn fails(args: &[&str]) -> String {
 }
 
 fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("spurdyn-batch-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+    common::temp_dir("batch", name)
 }
 
 fn read(path: &Path) -> Vec<u8> {
@@ -224,76 +218,56 @@ fn an_interrupted_sweep_resumes_without_recomputing_finished_cases() {
 fn bad_batch_arguments_name_the_argument() {
     let out = dir("bad");
     let o = out.to_str().unwrap();
-    let e = fails(&with(
-        KINEMATIC_IE,
-        &[
-            "sweep",
+    // `sweep` over the kinematic cases with `args`, into `out`.
+    let sweep = |args: &[&str]| -> Vec<String> {
+        let mut v = vec!["sweep"];
+        v.extend_from_slice(args);
+        v.extend(["--quiet", "--out", o]);
+        with(KINEMATIC_IE, &v)
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+    };
+    // (arguments, the option the message names, a detail it gives)
+    for (args, option, detail) in [
+        (
+            &["--param", "pair1.face_widht_mm", "--values", "3,4"][..],
             "--param",
-            "pair1.face_widht_mm",
-            "--values",
-            "3,4",
-            "--out",
-            o,
-        ],
-    ));
-    assert!(e.contains("--param") && e.contains("face_widht_mm"), "{e}");
-    let e = fails(&with(
-        KINEMATIC_IE,
-        &[
-            "sweep",
-            "--param",
-            "error_seed",
+            "face_widht_mm",
+        ),
+        (
+            &["--param", "error_seed", "--range", "1:2:0"][..],
             "--range",
-            "1:2:0",
-            "--out",
-            o,
-        ],
-    ));
-    assert!(e.contains("--range"), "{e}");
-    let e = fails(&with(
-        KINEMATIC_IE,
-        &[
-            "sweep",
-            "--param",
-            "error_seed",
-            "--values",
-            "1,2",
+            "a:b:n",
+        ),
+        (
+            &["--param", "error_seed", "--values", "1,2", "--shard", "3/2"][..],
             "--shard",
-            "3/2",
-            "--out",
-            o,
-        ],
-    ));
-    assert!(e.contains("--shard"), "{e}");
-    let e = fails(&with(
-        KINEMATIC_IE,
-        &[
-            "sweep",
-            "--param",
-            "error_seed",
-            "--values",
-            "1",
+            "I/N",
+        ),
+        (
+            &[
+                "--param",
+                "error_seed",
+                "--values",
+                "1",
+                "--metric",
+                "speed",
+            ][..],
             "--metric",
-            "speed",
-            "--out",
-            o,
-        ],
-    ));
-    assert!(e.contains("--metric") && e.contains("lte_rms_rad"), "{e}");
+            "lte_rms_rad",
+        ),
+    ] {
+        let e = fails(&strs(&sweep(args)));
+        assert!(e.contains(option) && e.contains(detail), "{args:?}: {e}");
+    }
     // A value the scenario rejects fails its own case only.
-    let report = ok(&with(
-        KINEMATIC_IE,
-        &[
-            "sweep",
-            "--param",
-            "pair1.normal_backlash_um",
-            "--values",
-            "10,-5",
-            "--quiet",
-            "--out",
-            o,
-        ],
-    ));
+    let report = ok(&strs(&sweep(&[
+        "--param",
+        "pair1.normal_backlash_um",
+        "--values",
+        "10,-5",
+    ])));
     assert!(report.contains("(1 failed)"), "{report}");
     let csv = String::from_utf8(read(&out.join("sweep.csv"))).unwrap();
     let failed = csv.lines().nth(2).unwrap();

@@ -1,22 +1,10 @@
 //! The `spurdyn` binary as a user runs it: outputs, exit codes, messages.
 
+mod common;
+
+use common::{spurdyn, stderr, stdout};
+
 use std::io::Write;
-use std::process::{Command, Output};
-
-fn spurdyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_spurdyn"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 fn scenario_file(name: &str, text: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("spurdyn-cli-test-{}", std::process::id()));

@@ -1,24 +1,15 @@
 //! The pictures as a user gets them: the figures of `simulate` and `static`,
 //! and `spurdyn plot` with its errors.
 
+mod common;
+
+use common::{spurdyn, stderr};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn spurdyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_spurdyn"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 /// A fresh directory per test (the tests run in parallel).
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("spurdyn-figures-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = common::temp_dir("figures", name);
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }

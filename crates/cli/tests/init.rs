@@ -1,22 +1,10 @@
 //! `spurdyn init` and `spurdyn scenarios` as a user runs them.
 
+mod common;
+
+use common::{spurdyn, stderr, stdout};
+
 use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn spurdyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_spurdyn"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 fn temp_file(name: &str, text: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("spurdyn-init-test-{}", std::process::id()));

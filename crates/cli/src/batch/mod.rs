@@ -143,3 +143,14 @@ pub fn run(manifest: &Manifest, dir: &Path, execution: Execution) -> Result<Vec<
     file.rewrite_sorted(&rows)?;
     Ok(rows)
 }
+
+/// The first line of a batch's report: cases done, failed, where the rows are.
+pub fn summary_line(manifest: &Manifest, rows: &[Row], dir: &Path, noun: &str) -> String {
+    let failed = rows.iter().filter(|r| r.outcome.is_err()).count();
+    format!(
+        "{} of {} {noun} done ({failed} failed): {}",
+        rows.len(),
+        manifest.shard_cases().len(),
+        dir.join(manifest.kind.rows_file()).display()
+    )
+}

@@ -1,0 +1,31 @@
+//! Running the `spurdyn` binary from the CLI tests.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+/// Runs `spurdyn` with `args`.
+pub fn spurdyn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_spurdyn"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+/// Its standard output as text.
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// Its standard error as text.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A fresh, empty directory for one test (`group` and `name` keep parallel
+/// tests and test files apart).
+pub fn temp_dir(group: &str, name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("spurdyn-{group}-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
