@@ -367,3 +367,62 @@ fn monte_carlo_rows_are_the_directly_computed_kinematic_te() {
         read(&again.join("montecarlo.csv"))
     );
 }
+
+#[test]
+fn ctrl_c_keeps_the_finished_rows_and_resume_completes_them() {
+    // A real interruption: SIGINT once two cases have finished, then --resume.
+    let (interrupted, whole) = (dir("sigint"), dir("sigint-whole"));
+    let args = |out: &Path, extra: &[&str]| -> Vec<String> {
+        let mut v: Vec<String> = with(
+            KINEMATIC_IE,
+            &[
+                "sweep",
+                "--param",
+                "error_seed",
+                "--range",
+                "1:24:24",
+                "--threads",
+                "1",
+                "--quiet",
+            ],
+        )
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        v.extend(["--out".into(), out.display().to_string()]);
+        v.extend(extra.iter().map(|s| s.to_string()));
+        v
+    };
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_spurdyn"))
+        .args(args(&interrupted, &[]))
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let rows = |d: &Path| {
+        std::fs::read_to_string(d.join("sweep.csv"))
+            .map(|t| t.lines().count().saturating_sub(1))
+            .unwrap_or(0)
+    };
+    let started = std::time::Instant::now();
+    while rows(&interrupted) < 2 && started.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let status = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let exit = child.wait().unwrap();
+    let kept = rows(&interrupted);
+    assert!(kept >= 2, "{kept} rows kept");
+    assert!(
+        !exit.success(),
+        "the signal came after all 24 cases finished"
+    );
+    ok(&strs(&args(&interrupted, &["--resume"])));
+    ok(&strs(&args(&whole, &[])));
+    assert_eq!(
+        read(&interrupted.join("sweep.csv")),
+        read(&whole.join("sweep.csv"))
+    );
+}

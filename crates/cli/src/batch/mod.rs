@@ -86,7 +86,10 @@ pub fn run(manifest: &Manifest, dir: &Path, execution: Execution) -> Result<Vec<
     let file = RowFile::new(dir, manifest);
     let done = if execution.resume {
         manifest.check_resumable(dir)?;
-        file.read_finished(manifest)?
+        let done = file.read_finished(manifest)?;
+        // Drop a row torn by the interruption before appending after it.
+        file.rewrite_sorted(&done)?;
+        done
     } else {
         file.start()?;
         Vec::new()
