@@ -71,6 +71,29 @@ fn with<'a>(base: &[&'a str], more: &[&'a str]) -> Vec<&'a str> {
         .collect()
 }
 
+/// A one-thread kinematic sweep over `error_seed` in `range` into `out`, then `extra`.
+fn seed_sweep(range: &str, out: &Path, extra: &[&str]) -> Vec<String> {
+    let mut v: Vec<String> = with(
+        KINEMATIC_IE,
+        &[
+            "sweep",
+            "--param",
+            "error_seed",
+            "--range",
+            range,
+            "--threads",
+            "1",
+            "--quiet",
+        ],
+    )
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    v.extend(["--out".into(), out.display().to_string()]);
+    v.extend(extra.iter().map(|s| s.to_string()));
+    v
+}
+
 #[test]
 fn a_sweep_is_the_same_on_one_thread_and_on_all() {
     let (one, all) = (dir("threads-1"), dir("threads-all"));
@@ -161,27 +184,7 @@ fn shards_merged_equal_the_unsharded_run_byte_for_byte() {
 #[test]
 fn an_interrupted_sweep_resumes_without_recomputing_finished_cases() {
     let (interrupted, whole) = (dir("interrupted"), dir("whole"));
-    let args = |out: &Path, extra: &[&str]| -> Vec<String> {
-        let mut v: Vec<String> = with(
-            KINEMATIC_IE,
-            &[
-                "sweep",
-                "--param",
-                "error_seed",
-                "--range",
-                "1:5:5",
-                "--threads",
-                "1",
-                "--quiet",
-            ],
-        )
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-        v.extend(["--out".into(), out.display().to_string()]);
-        v.extend(extra.iter().map(|s| s.to_string()));
-        v
-    };
+    let args = |out: &Path, extra: &[&str]| seed_sweep("1:5:5", out, extra);
     let err = fails(&strs(&args(&interrupted, &["--stop-after", "2"])));
     assert!(err.contains("--resume"), "{err}");
     let csv = String::from_utf8(read(&interrupted.join("sweep.csv"))).unwrap();
@@ -372,27 +375,7 @@ fn monte_carlo_rows_are_the_directly_computed_kinematic_te() {
 fn ctrl_c_keeps_the_finished_rows_and_resume_completes_them() {
     // A real interruption: SIGINT once two cases have finished, then --resume.
     let (interrupted, whole) = (dir("sigint"), dir("sigint-whole"));
-    let args = |out: &Path, extra: &[&str]| -> Vec<String> {
-        let mut v: Vec<String> = with(
-            KINEMATIC_IE,
-            &[
-                "sweep",
-                "--param",
-                "error_seed",
-                "--range",
-                "1:24:24",
-                "--threads",
-                "1",
-                "--quiet",
-            ],
-        )
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-        v.extend(["--out".into(), out.display().to_string()]);
-        v.extend(extra.iter().map(|s| s.to_string()));
-        v
-    };
+    let args = |out: &Path, extra: &[&str]| seed_sweep("1:24:24", out, extra);
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_spurdyn"))
         .args(args(&interrupted, &[]))
         .stderr(std::process::Stdio::null())
