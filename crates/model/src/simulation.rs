@@ -177,7 +177,7 @@ impl Simulation {
     ) -> Self {
         let integrator = match integrator {
             IntegratorKind::Reference { tolerance_scale } => Integrator::Reference(Box::new(
-                Dopri5::new(&params, t, y, inputs, tolerance_scale),
+                Dopri5::new(params.as_ref(), t, y, inputs, tolerance_scale),
             )),
             IntegratorKind::Fast => Integrator::Fast(Box::new(Ros2::new(&params, t, y, inputs))),
         };

@@ -11,11 +11,11 @@
 //! bit, to the unsplit run.
 
 use serde::{Deserialize, Serialize};
+use serde_with::serde_as;
 
-use super::{IntegrationError, Stats, Track};
+use super::{Dynamics, IntegrationError, Stats, Track, drive_part};
 use crate::mesh::Branch;
-use crate::params::DriveParams;
-use crate::system::{Inputs, Observation, STATES, State};
+use crate::system::{Inputs, Observation, STATES};
 
 const A21: f64 = 1.0 / 5.0;
 const A31: f64 = 3.0 / 40.0;
@@ -51,19 +51,6 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
-/// Absolute tolerance of each state class, before scaling.
-fn absolute_tolerances(scale: f64) -> State {
-    let mut atol = [0.0; STATES];
-    atol[0] = 4e-9; // theta0, rad
-    atol[1..6].fill(4e-11); // q, rad
-    atol[6..14].fill(4e-14); // bearing translations, m
-    atol[14] = 4e-8; // omega0, rad/s
-    atol[15..20].fill(4e-8); // q rates, rad/s
-    atol[20..28].fill(4e-10); // bearing rates, m/s
-    atol[28] = 4e-10; // servo integral, rad
-    atol.map(|a| a * scale)
-}
-
 /// Relative tolerance before scaling. Halving every tolerance changes the paper
 /// runs' LTE peak-to-peak over a 1 s window by 0.05 % (BENCHMARKS.md); over
 /// longer runs the rattling response is sensitive to any perturbation and no
@@ -71,48 +58,53 @@ fn absolute_tolerances(scale: f64) -> State {
 const RELATIVE_TOLERANCE: f64 = 4e-7;
 
 /// The stages of one step, kept for the dense output.
-struct Step {
+struct Step<const N: usize> {
     h: f64,
-    k: [State; 7],
-    y_new: State,
+    k: [[f64; N]; 7],
+    y_new: [f64; N],
     error: f64,
     observation: Observation,
 }
 
-/// Integrator state: everything needed to continue bit-exactly.
+/// Integrator state: everything needed to continue bit-exactly. `N` states
+/// of a system with inputs `I` (by default the drive's).
+#[serde_as]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Dopri5 {
+pub struct Dopri5<const N: usize = STATES, I = Inputs> {
     /// Current time (s).
     pub t: f64,
     /// Current state.
-    pub y: State,
+    #[serde_as(as = "[_; N]")]
+    pub y: [f64; N],
     /// Derivative at (t, y) under `inputs` (first-same-as-last).
-    k1: State,
+    #[serde_as(as = "[_; N]")]
+    k1: [f64; N],
     /// Inputs `k1` was computed with.
-    inputs: Inputs,
+    inputs: I,
     /// Step the controller proposes next (s).
     h: f64,
     /// Previous accepted error norm, for the PI controller.
     error_old: f64,
     /// Absolute tolerance of each state (scaled).
-    atol: State,
+    #[serde_as(as = "[_; N]")]
+    atol: [f64; N],
     /// Relative tolerance (scaled).
     rtol: f64,
     /// Branch, contact and counters at (t, y).
     track: Track,
 }
 
-impl Dopri5 {
-    /// Starts at `(t, y)`; `tolerance_scale` multiplies every tolerance.
-    pub fn new(
-        params: &DriveParams,
+impl<const N: usize, I: Copy + PartialEq> Dopri5<N, I> {
+    /// Starts `system` at `(t, y)`; `tolerance_scale` multiplies every tolerance.
+    pub fn new<S: Dynamics<N, Inputs = I>>(
+        system: &S,
         t: f64,
-        y: State,
-        inputs: Inputs,
+        y: [f64; N],
+        inputs: I,
         tolerance_scale: f64,
     ) -> Self {
-        let mut k1 = [0.0; STATES];
-        let observation = params.derivative(&y, &inputs, &mut k1);
+        let mut k1 = [0.0; N];
+        let observation = system.derivative(&y, &inputs, &mut k1);
         Self {
             t,
             y,
@@ -120,9 +112,9 @@ impl Dopri5 {
             inputs,
             h: 1e-7,
             error_old: 1e-4,
-            atol: absolute_tolerances(tolerance_scale),
+            atol: system.absolute_tolerances().map(|a| a * tolerance_scale),
             rtol: RELATIVE_TOLERANCE * tolerance_scale,
-            track: Track::new(params, &y, &observation),
+            track: Track::new(system.drive(), drive_part(&y), &observation),
         }
     }
 
@@ -131,23 +123,23 @@ impl Dopri5 {
         self.track.stats
     }
 
-    fn error_norm(&self, y: &State, y_new: &State, err: &State) -> f64 {
-        let sum: f64 = (0..STATES)
+    fn error_norm(&self, y: &[f64; N], y_new: &[f64; N], err: &[f64; N]) -> f64 {
+        let sum: f64 = (0..N)
             .map(|i| {
                 let scale = self.atol[i] + self.rtol * y[i].abs().max(y_new[i].abs());
                 let e = err[i] / scale;
                 e * e
             })
             .sum();
-        (sum / STATES as f64).sqrt()
+        (sum / N as f64).sqrt()
     }
 
     /// One trial step of size `h` from the current point.
-    fn trial(&mut self, params: &DriveParams, h: f64) -> Step {
+    fn trial<S: Dynamics<N, Inputs = I>>(&mut self, system: &S, h: f64) -> Step<N> {
         let y = &self.y;
-        let mut k = [[0.0; STATES]; 7];
+        let mut k = [[0.0; N]; 7];
         k[0] = self.k1;
-        let mut stage = [0.0; STATES];
+        let mut stage = [0.0; N];
         // Stage rows of the tableau (the nodes c2..c6 = 1/5, 3/10, 4/5, 8/9, 1
         // enter only through time, and the drive is autonomous within a step).
         let rows: [&[f64]; 5] = [
@@ -157,20 +149,20 @@ impl Dopri5 {
             &[A51, A52, A53, A54],
             &[A61, A62, A63, A64, A65],
         ];
-        let mut slope = [0.0; STATES];
+        let mut slope = [0.0; N];
         for (s, a) in rows.iter().enumerate() {
-            for i in 0..STATES {
+            for i in 0..N {
                 let mut acc = 0.0;
                 for (j, aj) in a.iter().enumerate() {
                     acc += aj * k[j][i];
                 }
                 stage[i] = y[i] + h * acc;
             }
-            params.derivative(&stage, &self.inputs, &mut slope);
+            system.derivative(&stage, &self.inputs, &mut slope);
             k[s + 1] = slope;
         }
-        let mut y_new = [0.0; STATES];
-        for i in 0..STATES {
+        let mut y_new = [0.0; N];
+        for i in 0..N {
             y_new[i] = y[i]
                 + h * (A71 * k[0][i]
                     + A73 * k[2][i]
@@ -178,11 +170,11 @@ impl Dopri5 {
                     + A75 * k[4][i]
                     + A76 * k[5][i]);
         }
-        let observation = params.derivative(&y_new, &self.inputs, &mut slope);
+        let observation = system.derivative(&y_new, &self.inputs, &mut slope);
         k[6] = slope;
         self.track.stats.rhs_evaluations += 6;
-        let mut err = [0.0; STATES];
-        for i in 0..STATES {
+        let mut err = [0.0; N];
+        for i in 0..N {
             err[i] = h
                 * (E1 * k[0][i]
                     + E3 * k[2][i]
@@ -202,11 +194,11 @@ impl Dopri5 {
     }
 
     /// The dense output of `step` at fraction `theta` of it.
-    fn dense(&self, step: &Step, theta: f64) -> State {
+    fn dense(&self, step: &Step<N>, theta: f64) -> [f64; N] {
         let (h, k, y0, y1) = (step.h, &step.k, &self.y, &step.y_new);
         let theta1 = 1.0 - theta;
-        let mut out = [0.0; STATES];
-        for i in 0..STATES {
+        let mut out = [0.0; N];
+        for i in 0..N {
             let diff = y1[i] - y0[i];
             let bspl = h * k[0][i] - diff;
             let r5 = h
@@ -224,7 +216,7 @@ impl Dopri5 {
     }
 
     /// Takes `step`, which ends on `branches`.
-    fn accept(&mut self, step: Step, branches: [Branch; 2]) {
+    fn accept(&mut self, step: Step<N>, branches: [Branch; 2]) {
         self.t += step.h;
         self.y = step.y_new;
         self.k1 = step.k[6];
@@ -232,15 +224,16 @@ impl Dopri5 {
     }
 
     /// Integrates to `t_target` with `inputs` held.
-    pub fn advance_to(
+    pub fn advance_to<S: Dynamics<N, Inputs = I>>(
         &mut self,
-        params: &DriveParams,
+        system: &S,
         t_target: f64,
-        inputs: Inputs,
+        inputs: I,
     ) -> Result<(), IntegrationError> {
+        let params = system.drive();
         if inputs != self.inputs {
             self.inputs = inputs;
-            params.derivative(&self.y, &self.inputs, &mut self.k1);
+            system.derivative(&self.y, &self.inputs, &mut self.k1);
             self.track.stats.rhs_evaluations += 1;
         }
         while let Some(remaining) = super::time_left(&mut self.t, t_target) {
@@ -249,7 +242,7 @@ impl Dopri5 {
             if h <= 1e-15 * self.t.abs().max(1.0) {
                 return Err(IntegrationError::StepTooSmall { t: self.t, h });
             }
-            let step = self.trial(params, h);
+            let step = self.trial(system, h);
             if !step.error.is_finite() {
                 return Err(IntegrationError::NonFinite { t: self.t });
             }
@@ -258,7 +251,7 @@ impl Dopri5 {
                 self.h = h * (0.9 * step.error.powf(-0.2)).clamp(0.2, 1.0);
                 continue;
             }
-            let end = params.branches(&step.y_new);
+            let end = params.branches(drive_part(&step.y_new));
             if let Some(fraction) = self
                 .track
                 .first_change(params, h, end, |theta| self.dense(&step, theta))
@@ -266,8 +259,8 @@ impl Dopri5 {
                 self.track.stats.events += 1;
                 if fraction < 1.0 {
                     // End the step just past the first branch change.
-                    let short = self.trial(params, fraction * h);
-                    let end = params.branches(&short.y_new);
+                    let short = self.trial(system, fraction * h);
+                    let end = params.branches(drive_part(&short.y_new));
                     self.accept(short, end);
                     continue;
                 }

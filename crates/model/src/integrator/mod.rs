@@ -14,7 +14,59 @@ use serde::{Deserialize, Serialize};
 
 use crate::mesh::Branch;
 use crate::params::DriveParams;
-use crate::system::{Observation, State};
+use crate::system::{Inputs, Observation, STATES, State};
+
+/// A system the reference integrator advances: the drive alone, or the drive
+/// with further states of models coupled to it (a motor, a flexible load) in
+/// one ODE. The drive's states come first, `y[..STATES]`, so the force law's
+/// branches (which decide where steps must end) are the drive's.
+pub trait Dynamics<const N: usize> {
+    /// Inputs held constant over a call of `advance_to`.
+    type Inputs: Copy + PartialEq;
+
+    /// The drive inside.
+    fn drive(&self) -> &DriveParams;
+
+    /// The derivative `dy` of `y` under `inputs`; the observation is the
+    /// drive's.
+    fn derivative(&self, y: &[f64; N], inputs: &Self::Inputs, dy: &mut [f64; N]) -> Observation;
+
+    /// Absolute tolerance of each state at tolerance scale 1.
+    fn absolute_tolerances(&self) -> [f64; N];
+}
+
+/// The drive's part of a longer state vector.
+#[inline]
+pub fn drive_part<const N: usize>(y: &[f64; N]) -> &State {
+    y[..STATES]
+        .try_into()
+        .expect("a coupled state starts with the drive's states")
+}
+
+impl Dynamics<STATES> for DriveParams {
+    type Inputs = Inputs;
+
+    fn drive(&self) -> &DriveParams {
+        self
+    }
+
+    #[inline]
+    fn derivative(&self, y: &State, inputs: &Inputs, dy: &mut State) -> Observation {
+        DriveParams::derivative(self, y, inputs, dy)
+    }
+
+    fn absolute_tolerances(&self) -> State {
+        let mut atol = [0.0; STATES];
+        atol[0] = 4e-9; // theta0, rad
+        atol[1..6].fill(4e-11); // q, rad
+        atol[6..14].fill(4e-14); // bearing translations, m
+        atol[14] = 4e-8; // omega0, rad/s
+        atol[15..20].fill(4e-8); // q rates, rad/s
+        atol[20..28].fill(4e-10); // bearing rates, m/s
+        atol[28] = 4e-10; // servo integral, rad
+        atol
+    }
+}
 
 /// Width in time of the bracket a branch change is located to (s).
 pub const EVENT_RESOLUTION: f64 = 1e-12;
@@ -131,12 +183,12 @@ impl Track {
     /// bisection on `interpolate` (state at a fraction of the step); 1 when the
     /// change lies within the resolution of the step's end, `None` when nothing
     /// changed.
-    pub fn first_change(
+    pub fn first_change<const N: usize>(
         &self,
         params: &DriveParams,
         h: f64,
         end: [Branch; 2],
-        interpolate: impl Fn(f64) -> State,
+        interpolate: impl Fn(f64) -> [f64; N],
     ) -> Option<f64> {
         if end == self.branches {
             return None;
@@ -145,8 +197,9 @@ impl Track {
         // left its branch and came back within the step is not an event at the
         // end-of-step check either.
         let changed = [0, 1].map(|m| end[m] != self.branches[m]);
-        let unchanged =
-            |y: &State| (0..2).all(|m| !changed[m] || params.branch_of(m, y) == self.branches[m]);
+        let unchanged = |y: &[f64; N]| {
+            (0..2).all(|m| !changed[m] || params.branch_of(m, drive_part(y)) == self.branches[m])
+        };
         let (mut lo, mut hi) = (0.0, 1.0);
         while (hi - lo) * h > EVENT_RESOLUTION {
             let mid = 0.5 * (lo + hi);

@@ -307,7 +307,7 @@ impl Ros2 {
             let h = step.min(remaining);
             let (y_new, f_new, observation) = self.trial(params, h)?;
             let (y0, f0) = (self.y, self.f);
-            let hermite = |theta: f64| {
+            let hermite = |theta: f64| -> State {
                 // Cubic Hermite on (y0, f0) and (y_new, f_new).
                 let (t2, t3) = (theta * theta, theta * theta * theta);
                 let (h00, h10, h01, h11) = (
