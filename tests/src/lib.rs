@@ -1,10 +1,16 @@
-//! Shared helpers of the workspace tests: where the packaged FMUs are.
+//! Shared helpers of the workspace tests: where the packaged FMUs are, and
+//! the host-side checks every FMU gets (instantiation, the misuse suite, a
+//! failing initialisation's message, bitwise comparison).
 //!
-//! The tests load the shared libraries that `cargo xtask fmu` packaged (the
-//! artefact users get), not the crates' own builds; `cargo xtask test`
+//! The tests load the shared libraries that `cargo xtask fmu --all` packaged
+//! (the artefact users get), not the crates' own builds; `cargo xtask test`
 //! packages before it tests. `SPURDYN_FMU_DIR` points elsewhere if needed.
 
 use std::path::PathBuf;
+
+use spurdyn_fmi2::host::misuse::{self, MisuseConfig};
+use spurdyn_fmi2::host::{Fmi2Api, HostInstance, LogBook};
+use spurdyn_fmi2::{CoSimModel, Status};
 
 /// The directory holding the unpacked FMUs (`<Id>/binaries/linux64/<Id>.so`).
 pub fn fmu_dir() -> PathBuf {
@@ -30,7 +36,7 @@ pub fn shared_library(identifier: &str) -> Result<PathBuf, String> {
         Ok(path)
     } else {
         Err(format!(
-            "{} is missing: run `cargo xtask fmu` (or `cargo xtask test`, which packages first)",
+            "{} is missing: run `cargo xtask fmu --all` (or `cargo xtask test`, which packages first)",
             path.display()
         ))
     }
@@ -50,4 +56,84 @@ pub fn load(identifier: &str) -> Result<spurdyn_fmi2::host::LoadedFmu, String> {
     // load) and its fmi2* symbols have the FMI 2.0 signatures.
     let fmu = unsafe { spurdyn_fmi2::host::LoadedFmu::load(&path) };
     fmu.map_err(|e| format!("cannot load {}: {e}", path.display()))
+}
+
+/// An instance of the packaged FMU of `M` called `name`, logging into `log`,
+/// with the resource location of its unpacked directory.
+///
+/// # Panics
+/// If `fmi2Instantiate` returns NULL (with the log in the message).
+pub fn instantiate<'a, M: CoSimModel>(
+    api: &'a Fmi2Api,
+    log: &LogBook,
+    name: &str,
+) -> HostInstance<'a> {
+    HostInstance::instantiate(
+        api,
+        name,
+        M::GUID,
+        Some(&resource_location(M::MODEL_IDENTIFIER)),
+        &log.callbacks(),
+        false,
+    )
+    .unwrap_or_else(|| panic!("instantiate returned NULL: {:?}", log.take()))
+}
+
+/// The bit patterns of `values`, so that assertions compare Reals exactly
+/// (and tell -0 from 0, and equal NaNs apart from different ones).
+pub fn bits(values: &[f64]) -> Vec<u64> {
+    values.iter().map(|v| v.to_bits()).collect()
+}
+
+/// Asserts that `set`, called in initialization mode of a fresh instance of
+/// `M`, makes `fmi2ExitInitializationMode` fail with a logged message that
+/// contains `expected`.
+///
+/// # Panics
+/// If initialisation succeeds or no message contains `expected`.
+pub fn assert_initialization_fails<M: CoSimModel>(
+    api: &Fmi2Api,
+    set: impl FnOnce(&HostInstance) -> Status,
+    expected: &str,
+) {
+    let log = LogBook::new();
+    let i = instantiate::<M>(api, &log, "bad");
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(set(&i), Status::Ok, "{expected}: {:?}", log.take());
+    assert_eq!(i.exit_initialization_mode(), Status::Error, "{expected}");
+    let messages: Vec<String> = log.take().into_iter().map(|r| r.message).collect();
+    assert!(
+        messages.iter().any(|m| m.contains(expected)),
+        "{expected}: {messages:?}"
+    );
+}
+
+/// Runs `calls` seeded random FMI calls (the host's misuse driver) against
+/// the packaged FMU of `M` and asserts that none misbehaved and that both
+/// legal and illegal calls were plentiful.
+///
+/// # Panics
+/// On a violation (the first 20 are shown) or too few calls of either kind.
+pub fn assert_misuse_suite_passes<M: CoSimModel>(seed: u64, calls: usize) {
+    let fmu = load(M::MODEL_IDENTIFIER).unwrap();
+    let config = MisuseConfig {
+        resource_location: Some(resource_location(M::MODEL_IDENTIFIER)),
+        ..MisuseConfig::new(seed, calls)
+    };
+    #[allow(unsafe_code)]
+    // SAFETY: the workspace's FMUs are built on spurdyn-fmi2, whose registry
+    // checks every component and state handle the driver passes.
+    let report = unsafe { misuse::run(fmu.api(), M::GUID, M::variables(), &config) };
+    assert!(
+        report.violations.is_empty(),
+        "{:#?}",
+        &report.violations[..report.violations.len().min(20)]
+    );
+    assert!(report.calls >= calls);
+    let illegal: usize = report.counts.values().map(|c| c.illegal).sum();
+    let legal: usize = report.counts.values().map(|c| c.legal).sum();
+    assert!(
+        illegal > calls / 10 && legal > calls / 10,
+        "{legal} legal, {illegal} illegal"
+    );
 }

@@ -2,28 +2,17 @@
 
 use std::sync::Arc;
 
-use spurdyn_fmi2::host::misuse::{self, MisuseConfig};
-use spurdyn_fmi2::host::{Fmi2Api, HostInstance, LogBook};
+use spurdyn_fmi2::host::{HostInstance, LogBook};
 use spurdyn_fmi2::{CoSimModel, Status};
 use spurdyn_fmu_drive::DriveFmu;
 use spurdyn_fmu_drive::variables::*;
 use spurdyn_model::{DriveParams, Inputs, IntegratorKind, Simulation};
 use spurdyn_scenario::Scenario;
-use spurdyn_tests::{load, resource_location};
+use spurdyn_tests::{
+    assert_initialization_fails, assert_misuse_suite_passes, bits, instantiate, load,
+};
 
 const ID: &str = DriveFmu::MODEL_IDENTIFIER;
-
-fn instantiate<'a>(api: &'a Fmi2Api, log: &LogBook, name: &str) -> HostInstance<'a> {
-    HostInstance::instantiate(
-        api,
-        name,
-        DriveFmu::GUID,
-        Some(&resource_location(ID)),
-        &log.callbacks(),
-        false,
-    )
-    .unwrap_or_else(|| panic!("instantiate returned NULL: {:?}", log.take()))
-}
 
 /// The outputs the comparison reads, as (real references, integer references).
 fn output_refs() -> (Vec<u32>, Vec<u32>) {
@@ -61,7 +50,7 @@ fn the_fmpy_call_sequence_reproduces_the_model_run_bit_for_bit() {
     // the model crate directly: the wrapper must add nothing.
     let fmu = load(ID).unwrap();
     let log = LogBook::new();
-    let fmu_run = instantiate(fmu.api(), &log, "drive");
+    let fmu_run = instantiate::<DriveFmu>(fmu.api(), &log, "drive");
     let ok = |s: Status| assert_eq!(s, Status::Ok, "{:?}", log.take());
     ok(fmu_run.setup_experiment(None, 0.0, Some(1.0)));
     ok(fmu_run.enter_initialization_mode());
@@ -104,11 +93,7 @@ fn the_fmpy_call_sequence_reproduces_the_model_run_bit_for_bit() {
             s.k2_n_per_m,
         ];
         let got = fmu_run.get_real(&reals).unwrap();
-        assert_eq!(
-            got.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
-            expected.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
-            "step {k}"
-        );
+        assert_eq!(bits(&got), bits(&expected), "step {k}");
         assert_eq!(
             fmu_run.get_integer(&integers).unwrap(),
             vec![i32::from(s.contact1), i32::from(s.contact2)]
@@ -130,7 +115,7 @@ fn a_serialized_state_continues_bit_for_bit_in_a_fresh_instance() {
     let log = LogBook::new();
     let (reals, _) = output_refs();
     let start = |name: &str| {
-        let i = instantiate(fmu.api(), &log, name);
+        let i = instantiate::<DriveFmu>(fmu.api(), &log, name);
         assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);
         assert_eq!(i.enter_initialization_mode(), Status::Ok);
         assert_eq!(i.exit_initialization_mode(), Status::Ok);
@@ -150,17 +135,13 @@ fn a_serialized_state_continues_bit_for_bit_in_a_fresh_instance() {
         assert_eq!(a.do_step(t, h), Status::Ok);
         assert_eq!(b.do_step(t, h), Status::Ok);
         let (ra, rb) = (a.get_real(&reals).unwrap(), b.get_real(&reals).unwrap());
-        assert_eq!(
-            ra.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
-            rb.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
-        );
+        assert_eq!(bits(&ra), bits(&rb));
     }
 }
 
 #[test]
 fn bad_parameters_fail_initialisation_with_the_key_named() {
     let fmu = load(ID).unwrap();
-    let log = LogBook::new();
     type Set = Box<dyn Fn(&HostInstance) -> Status>;
     let cases: [(&str, Set); 3] = [
         (
@@ -177,41 +158,13 @@ fn bad_parameters_fail_initialisation_with_the_key_named() {
         ),
     ];
     for (expected, set) in cases {
-        let i = instantiate(fmu.api(), &log, "bad");
-        assert_eq!(i.enter_initialization_mode(), Status::Ok);
-        assert_eq!(set(&i), Status::Ok);
-        assert_eq!(i.exit_initialization_mode(), Status::Error);
-        let messages: Vec<String> = log.take().into_iter().map(|r| r.message).collect();
-        assert!(
-            messages.iter().any(|m| m.contains(expected)),
-            "{expected}: {messages:?}"
-        );
+        assert_initialization_fails::<DriveFmu>(fmu.api(), set, expected);
     }
 }
 
 #[test]
 fn ten_thousand_random_calls_never_crash_and_illegal_ones_return_error() {
-    let fmu = load(ID).unwrap();
-    let config = MisuseConfig {
-        resource_location: Some(resource_location(ID)),
-        ..MisuseConfig::new(0x5eed_2026, 10_000)
-    };
-    #[allow(unsafe_code)]
-    // SAFETY: the drive FMU is built on spurdyn-fmi2, whose registry checks
-    // every component and state handle the driver passes.
-    let report = unsafe { misuse::run(fmu.api(), DriveFmu::GUID, TABLE, &config) };
-    assert!(
-        report.violations.is_empty(),
-        "{:#?}",
-        &report.violations[..report.violations.len().min(20)]
-    );
-    assert!(report.calls >= 10_000);
-    let illegal: usize = report.counts.values().map(|c| c.illegal).sum();
-    let legal: usize = report.counts.values().map(|c| c.legal).sum();
-    assert!(
-        illegal > 1000 && legal > 1000,
-        "{legal} legal, {illegal} illegal"
-    );
+    assert_misuse_suite_passes::<DriveFmu>(0x5eed_2026, 10_000);
 }
 
 /// Runs the leak loop for `cycles` life cycles under valgrind; returns the

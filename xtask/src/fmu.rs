@@ -1,5 +1,6 @@
-//! `cargo xtask fmu`: builds each FMU crate in release and packages it as an
-//! FMI 2.0 archive under `target/fmu/`.
+//! `cargo xtask fmu [--all]`: builds FMU crates in release and packages each
+//! as an FMI 2.0 archive under `target/fmu/` (the drive, or with `--all` the
+//! drive and its companions, the motor and the wing).
 //!
 //! Layout of `<Id>.fmu` (and of the unpacked `target/fmu/<Id>/` beside it, which
 //! the Rust host tests load): `modelDescription.xml`,
@@ -19,22 +20,51 @@ struct Fmu {
     package: &'static str,
     /// `modelIdentifier`: the archive's and the shared library's name.
     identifier: &'static str,
+    /// Packaged by a plain `cargo xtask fmu`. The companions need `--all`:
+    /// most uses (the Python tests, the benchmarks) want the drive alone,
+    /// and each extra FMU is another release build.
+    by_default: bool,
 }
 
 /// The FMUs of the workspace.
-const FMUS: &[Fmu] = &[Fmu {
-    package: "spurdyn-fmu-drive",
-    identifier: "SpurDynDrive",
-}];
+const FMUS: &[Fmu] = &[
+    Fmu {
+        package: "spurdyn-fmu-drive",
+        identifier: "SpurDynDrive",
+        by_default: true,
+    },
+    Fmu {
+        package: "spurdyn-fmu-motor",
+        identifier: "SpurDynMotor",
+        by_default: false,
+    },
+    Fmu {
+        package: "spurdyn-fmu-wing",
+        identifier: "SpurDynSolarWing",
+        by_default: false,
+    },
+];
+
+/// Builds and packages the FMUs of a plain `cargo xtask fmu` (the drive);
+/// returns the archives' paths.
+pub fn package_default() -> Result<Vec<PathBuf>, String> {
+    package_each(FMUS.iter().filter(|fmu| fmu.by_default).collect())
+}
 
 /// Builds and packages every FMU; returns the archives' paths.
 pub fn package_all() -> Result<Vec<PathBuf>, String> {
+    package_each(FMUS.iter().collect())
+}
+
+/// Builds `fmus` in one cargo call (one dependency resolution, shared crates
+/// built once) and packages each.
+fn package_each(fmus: Vec<&Fmu>) -> Result<Vec<PathBuf>, String> {
     let mut args = vec!["build", "--release"];
-    for fmu in FMUS {
+    for fmu in &fmus {
         args.extend(["-p", fmu.package]);
     }
     cargo(&args)?;
-    FMUS.iter().map(package).collect()
+    fmus.into_iter().map(package).collect()
 }
 
 /// Packages one built FMU.

@@ -13,10 +13,12 @@ use std::process::{Command, ExitCode};
 const USAGE: &str = "usage: cargo xtask <command>
 
 commands:
-  test    formatting check, clippy (warnings are errors), package the FMUs,
+  test    formatting check, clippy (warnings are errors), package all FMUs,
           all workspace tests, the Python (fmpy) tests in target/venv, and the
           Slurm example on a single-node cluster when slurm-wlm is installed
   fmu     build and package target/fmu/SpurDynDrive.fmu
+  fmu --all
+          the same for all FMUs: SpurDynDrive, SpurDynMotor, SpurDynSolarWing
   help    this text";
 
 /// The workspace root (xtask lives one level below it).
@@ -80,10 +82,15 @@ fn slurm() -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    let command = std::env::args().nth(1);
+    let mut args = std::env::args().skip(1);
+    let command = args.next();
     let result = match command.as_deref() {
         Some("test") => test(),
-        Some("fmu") => fmu::package_all().map(|_| ()),
+        Some("fmu") => match args.next().as_deref() {
+            None => fmu::package_default().map(|_| ()),
+            Some("--all") => fmu::package_all().map(|_| ()),
+            Some(other) => Err(format!("unknown fmu option `{other}`\n{USAGE}")),
+        },
         Some("help") | Some("--help") | Some("-h") | None => {
             println!("{USAGE}");
             Ok(())

@@ -25,6 +25,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::profile::SpeedProfile;
 
+/// Shortest winding time constant `L / R` other than 0 (s): the current lag
+/// is integrated in substeps of an eighth of it, so a shorter one would cost
+/// millions of substeps per millisecond for a lag nothing can see (use 0).
+pub const MIN_TIME_CONSTANT: f64 = 1e-6;
+
 /// The motor and its controller.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MotorParams {
@@ -32,7 +37,7 @@ pub struct MotorParams {
     pub torque_constant: f64,
     /// Winding resistance R (ohm, > 0).
     pub resistance: f64,
-    /// Winding inductance L (H, >= 0).
+    /// Winding inductance L (H): 0, or at least [`MIN_TIME_CONSTANT`] times R.
     pub inductance: f64,
     /// Largest torque the controller demands, either sense (N m, > 0).
     pub torque_limit: f64,
@@ -81,6 +86,20 @@ pub struct MotorInputs {
 }
 
 impl MotorParams {
+    /// Checks the winding's time constant (the one range that joins two
+    /// parameters), naming `inductance`.
+    pub fn check_winding(&self) -> Result<(), String> {
+        let tau = self.inductance / self.resistance;
+        if self.inductance == 0.0 || tau >= MIN_TIME_CONSTANT {
+            Ok(())
+        } else {
+            Err(format!(
+                "inductance = {} is out of range: allowed 0, or inductance / resistance >= {MIN_TIME_CONSTANT:e} s (a shorter winding lag is invisible: give 0 and the current follows the demand at once)",
+                self.inductance
+            ))
+        }
+    }
+
     /// The speed command and its rate at `t`.
     fn command(&self, t: f64, inputs: &MotorInputs) -> (f64, f64) {
         match &self.profile {
@@ -282,6 +301,29 @@ mod tests {
                 "t = {t}: {speed} vs {exact}"
             );
         }
+    }
+
+    #[test]
+    fn a_winding_faster_than_a_microsecond_is_refused() {
+        assert_eq!(bare().check_winding(), Ok(()));
+        assert_eq!(
+            MotorParams {
+                inductance: 0.0,
+                ..bare()
+            }
+            .check_winding(),
+            Ok(())
+        );
+        let e = MotorParams {
+            inductance: 1e-12,
+            ..bare()
+        }
+        .check_winding()
+        .unwrap_err();
+        assert!(
+            e.starts_with("inductance = 0.000000000001 is out of range: allowed 0, or inductance / resistance >= 1e-6 s"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -94,12 +94,14 @@
 pub mod documentation;
 mod export;
 pub mod ffi;
+pub mod files;
 #[cfg(feature = "host")]
 pub mod host;
 mod instance;
 mod logger;
 mod model;
 pub mod model_description;
+mod parameters;
 mod registry;
 mod snapshot;
 mod state_machine;
@@ -112,6 +114,7 @@ pub mod wire;
 pub use logger::Category;
 pub use model::{CoSimModel, DefaultExperiment, Experiment, ModelInfo, StepError, resource_path};
 pub use model_description::model_description;
+pub use parameters::{Allowed, Parameters};
 pub use snapshot::FORMAT_VERSION as SNAPSHOT_FORMAT_VERSION;
 pub use types::Status;
 pub use units::{BaseUnit, DisplayUnit, STANDARD_UNITS, Unit};

@@ -111,6 +111,14 @@ const fn unit(name: &'static str, base: BaseUnit, display_units: &'static [Displ
     }
 }
 
+/// A coherent unit `kg^kg m^m s^s A^a` (factor 1, offset 0).
+const fn electrical(kg: i32, m: i32, s: i32, a: i32) -> BaseUnit {
+    BaseUnit {
+        a,
+        ..BaseUnit::mechanical(kg, m, s, 0)
+    }
+}
+
 /// Degrees per radian (180/π).
 pub const DEG_PER_RAD: f64 = 57.29577951308232;
 /// Arc seconds per radian (648000/π).
@@ -168,6 +176,14 @@ pub static STANDARD_UNITS: &[Unit] = &[
     unit("N.m/rad", BaseUnit::mechanical(1, 2, -2, -1), &[]),
     unit("N.m.s/rad", BaseUnit::mechanical(1, 2, -1, -1), &[]),
     unit("W", BaseUnit::mechanical(1, 2, -3, 0), &[]),
+    // A length per angle (a wing tip's travel per radian of a bending mode).
+    unit("m/rad", BaseUnit::mechanical(0, 1, 0, -1), &[]),
+    // The motor's electrical side.
+    unit("A", electrical(0, 0, 0, 1), &[]),
+    unit("V", electrical(1, 2, -3, -1), &[]),
+    unit("Ohm", electrical(1, 2, -3, -2), &[]),
+    unit("H", electrical(1, 2, -2, -2), &[]),
+    unit("N.m/A", electrical(1, 2, -2, -1), &[]),
 ];
 
 #[cfg(test)]
