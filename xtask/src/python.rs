@@ -1,10 +1,11 @@
 //! The Python side of the tests: a venv under `target/venv` with the pinned
 //! packages of `tests/python/requirements.txt`, then pytest on `tests/python`.
-//! Made once and reused; re-made when the requirements change.
+//! Made once and reused; re-made when the requirements change. The
+//! co-simulation tests compare against `spurdyn-monolithic`, built first.
 
 use std::path::PathBuf;
 
-use crate::{root, run};
+use crate::{cargo, root, run};
 
 /// Creates or refreshes the venv; returns its Python.
 fn venv() -> Result<PathBuf, String> {
@@ -38,9 +39,18 @@ fn venv() -> Result<PathBuf, String> {
     Ok(python)
 }
 
-/// Runs pytest on `tests/python` against the packaged FMUs.
+/// Runs pytest on `tests/python` against the packaged FMUs and the
+/// monolithic reference of the co-simulation tests.
 pub fn test() -> Result<(), String> {
     let python = venv()?;
+    cargo(&[
+        "build",
+        "--release",
+        "-p",
+        "spurdyn-companions",
+        "--bin",
+        "spurdyn-monolithic",
+    ])?;
     let tests = root().join("tests").join("python");
     run(
         &python.to_string_lossy(),

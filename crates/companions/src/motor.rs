@@ -13,13 +13,17 @@
 //! sees the rotor through the measured speed only.
 //!
 //! Why the gains are small: between communication points the motor holds the
-//! measured speed, so its proportional gain acts like a damper computed from
-//! a stale speed. Over a step `h` the torque changes the speed of what moves
-//! with the rotor on that time scale (rotor, pinions, wheels: about 2.3e-6
-//! kg m2 in the paper drive; the load is behind the output shaft's 4 Hz
-//! spring), and the sampled loop is stable only while `h kp / J` stays below
-//! 2. The defaults keep it near 0.4 at 1 ms and let the feedforward do the
-//! tracking.
+//! measured speed, so its proportional gain is a damper fed with a stale
+//! speed. On what turns rigidly with the rotor over a step (rotor, pinions,
+//! wheels: 2.24e-6 kg m2 in the paper drive) that diverges once `h kp / J`
+//! passes 2 (the drive's own servo gain, `J_red w_c`, would give 70 at 1 ms).
+//! Below that the limit is a mode the step cannot resolve: rotor and gears
+//! swing at 133 Hz against the output shaft's compliance (1.56 N m/rad at the
+//! motor), and a sampled damper feeds it once the step nears half its
+//! period. Measured with the defaults: Gauss-Seidel (companions first) holds
+//! at 2 ms and diverges at 4 ms (so does kp / 2; with no feedback 8 ms is
+//! stable); Jacobi, one step more of delay, holds at 1 ms and diverges from
+//! 1.25 ms. The feedforward needs no measurement and does the tracking.
 
 use serde::{Deserialize, Serialize};
 

@@ -1,7 +1,7 @@
 //! The plain models co-simulated by the Gauss-Seidel scheme of the example
-//! (drive first with the torques of the last point, then motor and wing with
-//! the drive's new motion) converge to the monolithic system as the
-//! communication step shrinks.
+//! (motor and wing first, from the drive's motion at the step's start, then
+//! the drive under their new torques) converge to the monolithic system as
+//! the communication step shrinks.
 //!
 //! The comparison window is the ramp up, while the motor keeps the flanks
 //! loaded. Once the wing's ringing reverses the mesh force (in the hold and
@@ -40,19 +40,19 @@ fn cosimulate(params: &Arc<DriveParams>, h: f64, stop: f64) -> Vec<(f64, f64)> {
     };
     let mut drive =
         Simulation::at_equilibrium(Arc::clone(params), IntegratorKind::REFERENCE, 0.0, inputs);
-    let s = drive.sample();
+    let mut s = drive.sample();
     let mut wing = SampledWing::new(s.theta5_rad, s.omega5_rad_s);
     let mut out = vec![(s.lte_rad, 0.0)];
     for k in 0..(stop / h).round() as u64 {
         let t = k as f64 * h;
-        drive.set_inputs(inputs);
-        drive.advance_to(t + h).unwrap();
-        let s = drive.sample();
         motor_inputs.speed = s.omega0_rad_s;
         MOTOR.advance(&mut motor, t, h, &motor_inputs);
         wing.step(&WING, h, s.theta5_rad, s.omega5_rad_s);
         inputs.motor_torque = MOTOR.output(t + h, &motor, &motor_inputs).torque;
         inputs.load_torque = WING.reaction_torque(&wing.state);
+        drive.set_inputs(inputs);
+        drive.advance_to(t + h).unwrap();
+        s = drive.sample();
         out.push((s.lte_rad, WING.tip_displacement(&wing.state)));
     }
     out
@@ -104,9 +104,9 @@ fn cosimulation_converges_to_the_monolithic_system_at_first_order() {
             (lte / lte_pp, tip / tip_pp)
         })
         .collect();
-    // At the default 1 ms step (measured 2.9 % and 0.21 %).
-    assert!(errors[0].0 < 0.06 && errors[0].1 < 0.005, "{errors:?}");
-    // Each halving: first order, roughly (measured 0.93 and 0.66 for the LTE,
+    // At the default 1 ms step (measured 4.9 % and 0.21 %).
+    assert!(errors[0].0 < 0.1 && errors[0].1 < 0.005, "{errors:?}");
+    // Each halving: first order, roughly (measured 1.2 and 1.4 for the LTE,
     // 1.4 and 2.0 for the tip).
     for pair in errors.windows(2) {
         let orders = (

@@ -15,23 +15,20 @@
 //! inertia is not in this FMU: it is the drive's J0, which the torque acts on,
 //! and counting it here as well would make the input twice as sluggish.
 //!
-//! # Why the default gains suit a 1 ms Gauss-Seidel coupling
+//! # Why the default gains suit a 1 ms communication step
 //!
-//! Whichever FMU a master steps first, the motor computes each step's torque
-//! from a speed sampled at the step's start and held: its proportional term
-//! is a damper fed with a speed up to one step old. What that torque
-//! accelerates within a millisecond is only what turns rigidly with the rotor
-//! (rotor, pinions and wheels, about 2.3e-6 kg m2 in the paper drive; the
-//! load sits behind the output shaft's 4 Hz compliance). A speed error then
-//! shrinks by the factor `1 - h kp / J` per step, and overshoots ever more
-//! once `h kp / J` passes 1, diverging beyond 2. The default `kp = 1e-3 N m
-//! s/rad` gives `h kp / J` of about 0.43 at `h = 1 ms`, a smooth decay; `ki`
-//! acts on the time scale `kp / ki` = 10 s, four orders of magnitude above
-//! the step, and does not change that. Tracking the profile is left to
-//! the feedforward (command rate times `feedforward_inertia`, plus
-//! `feedforward_torque`), which needs no measured speed and so adds nothing to
-//! the loop through the stale sample. Larger gains or communication steps must
-//! keep `h kp / J` well below 2.
+//! Between communication points the motor holds the
+//! measured speed, so its proportional gain is a damper fed with a stale
+//! speed. On what turns rigidly with the rotor over a step (rotor, pinions,
+//! wheels: 2.24e-6 kg m2 in the paper drive) that diverges once `h kp / J`
+//! passes 2 (the drive's own servo gain, `J_red w_c`, would give 70 at 1 ms).
+//! Below that the limit is a mode the step cannot resolve: rotor and gears
+//! swing at 133 Hz against the output shaft's compliance (1.56 N m/rad at the
+//! motor), and a sampled damper feeds it once the step nears half its
+//! period. Measured with the defaults: Gauss-Seidel (companions first) holds
+//! at 2 ms and diverges at 4 ms (so does kp / 2; with no feedback 8 ms is
+//! stable); Jacobi, one step more of delay, holds at 1 ms and diverges from
+//! 1.25 ms. The feedforward needs no measurement and does the tracking.
 //!
 //! Within a step the FMU integrates with classical Runge-Kutta in equal
 //! substeps short against the winding's `L / R` (see

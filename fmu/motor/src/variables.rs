@@ -36,7 +36,7 @@ spurdyn_fmi2::variables! {
         .description("Largest torque the controller demands, either sense (> 0); the speed integral stops while the limit holds");
     /// Proportional gain.
     pub const KP: RealVar = real("kp").parameter().start(MOTOR.kp).unit("N.m.s/rad")
-        .description("Proportional gain of the speed loop (>= 0); stable while kp h / J < 2 for the communication step h and the rotor-side inertia J of the drive (about 2.3e-6 kg.m2)");
+        .description("Proportional gain of the speed loop (>= 0); with the default, a Gauss-Seidel coupling to SpurDynDrive holds up to a 2 ms communication step, Jacobi up to 1 ms (see the documentation)");
     /// Integral gain.
     pub const KI: RealVar = real("ki").parameter().start(MOTOR.ki).unit("N.m/rad")
         .description("Integral gain of the speed loop (>= 0)");
