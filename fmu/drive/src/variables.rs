@@ -71,7 +71,7 @@ spurdyn_fmi2::variables! {
         .description("Index errors of all four gears; false turns them off");
     /// 0 fast, 1 reference.
     pub const INTEGRATOR: IntegerVar = integer("integrator").parameter().start(0)
-        .description("0: fast (Rosenbrock ROS2, fixed steps); 1: reference (adaptive Dormand-Prince 5(4))");
+        .description("0: fast (Rosenbrock ROS2, fixed steps; for a torque drive whose pinion rattles prefer 1, see the documentation); 1: reference (adaptive Dormand-Prince 5(4))");
     /// Preset name or scenario TOML text.
     pub const SCENARIO: StringVar = string("scenario").parameter().start("paper-baseline")
         .description("A preset name (paper-baseline, paper-optimized) or a whole scenario in TOML: every model parameter");
