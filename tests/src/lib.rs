@@ -137,3 +137,46 @@ pub fn assert_misuse_suite_passes<M: CoSimModel>(seed: u64, calls: usize) {
         "{legal} legal, {illegal} illegal"
     );
 }
+
+/// Runs the leak loop `binary` (the `fmu-leak-loop` of this crate, whose path
+/// only the test targets know) over the FMU `fmu` for `cycles` life cycles
+/// under valgrind; returns the bytes still reachable at exit.
+fn reachable_under_valgrind(binary: &str, fmu: &str, cycles: usize) -> u64 {
+    // valgrind is part of the test set-up (.ci/run installs it); without it
+    // this test fails and says so rather than passing silently.
+    let out = std::process::Command::new("valgrind")
+        .args([
+            "--leak-check=full",
+            "--errors-for-leak-kinds=definite,indirect",
+            "--error-exitcode=97",
+            binary,
+            fmu,
+            &cycles.to_string(),
+        ])
+        .output()
+        .expect("valgrind is needed for the leak test (apt-get install valgrind)");
+    let report = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.success(),
+        "valgrind found leaks or errors in {fmu} ({}):\n{report}",
+        out.status
+    );
+    // "still reachable: 5,257 bytes in 12 blocks" (absent when nothing is).
+    report
+        .lines()
+        .find_map(|l| l.split("still reachable: ").nth(1))
+        .and_then(|rest| rest.split(" bytes").next())
+        .map_or(0, |n| n.replace(',', "").parse().unwrap_or(u64::MAX))
+}
+
+/// Asserts that life cycles of the FMU `fmu` lose no memory and pile none up
+/// where it stays reachable (a registry that forgot to drop freed instances):
+/// one cycle and four end alike.
+pub fn assert_life_cycles_leak_nothing(binary: &str, fmu: &str) {
+    let one = reachable_under_valgrind(binary, fmu, 1);
+    let four = reachable_under_valgrind(binary, fmu, 4);
+    assert_eq!(
+        one, four,
+        "reachable memory of {fmu} grows with life cycles"
+    );
+}

@@ -13,7 +13,8 @@ use spurdyn_fmu_motor::variables as motor;
 use spurdyn_fmu_wing::WingFmu;
 use spurdyn_fmu_wing::variables as wing;
 use spurdyn_tests::{
-    assert_initialization_fails, assert_misuse_suite_passes, bits, instantiate, load,
+    assert_initialization_fails, assert_life_cycles_leak_nothing, assert_misuse_suite_passes, bits,
+    instantiate, load,
 };
 
 /// Communication step (the FMUs' default experiment's).
@@ -316,4 +317,14 @@ fn ten_thousand_random_motor_calls_never_crash_and_illegal_ones_return_error() {
 #[test]
 fn ten_thousand_random_wing_calls_never_crash_and_illegal_ones_return_error() {
     assert_misuse_suite_passes::<WingFmu>(0x5eed_2026, 10_000);
+}
+
+#[test]
+fn motor_life_cycles_leak_nothing_under_valgrind() {
+    assert_life_cycles_leak_nothing(env!("CARGO_BIN_EXE_fmu-leak-loop"), "motor");
+}
+
+#[test]
+fn wing_life_cycles_leak_nothing_under_valgrind() {
+    assert_life_cycles_leak_nothing(env!("CARGO_BIN_EXE_fmu-leak-loop"), "wing");
 }

@@ -9,7 +9,8 @@ use spurdyn_fmu_drive::variables::*;
 use spurdyn_model::{DriveParams, Inputs, IntegratorKind, Simulation};
 use spurdyn_scenario::Scenario;
 use spurdyn_tests::{
-    assert_initialization_fails, assert_misuse_suite_passes, bits, instantiate, load,
+    assert_initialization_fails, assert_life_cycles_leak_nothing, assert_misuse_suite_passes, bits,
+    instantiate, load,
 };
 
 const ID: &str = DriveFmu::MODEL_IDENTIFIER;
@@ -167,39 +168,7 @@ fn ten_thousand_random_calls_never_crash_and_illegal_ones_return_error() {
     assert_misuse_suite_passes::<DriveFmu>(0x5eed_2026, 10_000);
 }
 
-/// Runs the leak loop for `cycles` life cycles under valgrind; returns the
-/// bytes still reachable at exit.
-fn under_valgrind(cycles: usize) -> u64 {
-    // valgrind is part of the test set-up (.ci/run installs it); without it
-    // this test fails and says so rather than passing silently.
-    let out = std::process::Command::new("valgrind")
-        .args([
-            "--leak-check=full",
-            "--errors-for-leak-kinds=definite,indirect",
-            "--error-exitcode=97",
-            env!("CARGO_BIN_EXE_fmu-leak-loop"),
-            &cycles.to_string(),
-        ])
-        .output()
-        .expect("valgrind is needed for the leak test (apt-get install valgrind)");
-    let report = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        out.status.success(),
-        "valgrind found leaks or errors ({}):\n{report}",
-        out.status
-    );
-    // "still reachable: 5,257 bytes in 12 blocks" (absent when nothing is).
-    report
-        .lines()
-        .find_map(|l| l.split("still reachable: ").nth(1))
-        .and_then(|rest| rest.split(" bytes").next())
-        .map_or(0, |n| n.replace(',', "").parse().unwrap_or(u64::MAX))
-}
-
 #[test]
 fn instantiate_step_free_cycles_leak_nothing_under_valgrind() {
-    // No memory lost, and none piling up where it stays reachable (a registry
-    // that forgot to drop freed instances): one cycle and four end alike.
-    let (one, four) = (under_valgrind(1), under_valgrind(4));
-    assert_eq!(one, four, "reachable memory grows with life cycles");
+    assert_life_cycles_leak_nothing(env!("CARGO_BIN_EXE_fmu-leak-loop"), "drive");
 }

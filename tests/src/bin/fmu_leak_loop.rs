@@ -1,17 +1,56 @@
-//! Loads the packaged drive FMU and runs whole life cycles (instantiate,
-//! initialise, step, get / serialize / restore a state, reset, free) `N`
-//! times (`fmu-leak-loop N`, default 3). The leak test runs it under valgrind;
-//! it exits non-zero if any call fails.
+//! Loads a packaged FMU (`drive`, `motor` or `wing`) and runs whole life
+//! cycles (instantiate, initialise, step, get / serialize / restore a state,
+//! reset, free) `N` times (`fmu-leak-loop FMU N`, default 3). The leak tests
+//! run it under valgrind; it exits non-zero if any call fails.
 
 use std::process::ExitCode;
 
 use spurdyn_fmi2::host::{HostInstance, LogBook};
-use spurdyn_fmi2::{CoSimModel, Status};
+use spurdyn_fmi2::{CoSimModel, RealVar, Status};
 use spurdyn_fmu_drive::DriveFmu;
-use spurdyn_fmu_drive::variables::{LOAD_TORQUE, LTE};
+use spurdyn_fmu_motor::MotorFmu;
+use spurdyn_fmu_wing::WingFmu;
 use spurdyn_tests::{load, resource_location};
 
-fn cycle(api: &spurdyn_fmi2::host::Fmi2Api, log: &LogBook) -> Result<(), String> {
+/// The FMU a run cycles: its identity, an input set between steps and an
+/// output read at the end.
+struct Target {
+    identifier: &'static str,
+    guid: &'static str,
+    input: RealVar,
+    output: RealVar,
+}
+
+impl Target {
+    fn of<M: CoSimModel>(input: RealVar, output: RealVar) -> Self {
+        Self {
+            identifier: M::MODEL_IDENTIFIER,
+            guid: M::GUID,
+            input,
+            output,
+        }
+    }
+
+    fn named(name: &str) -> Option<Self> {
+        Some(match name {
+            "drive" => Self::of::<DriveFmu>(
+                spurdyn_fmu_drive::variables::LOAD_TORQUE,
+                spurdyn_fmu_drive::variables::LTE,
+            ),
+            "motor" => Self::of::<MotorFmu>(
+                spurdyn_fmu_motor::variables::MOTOR_SPEED,
+                spurdyn_fmu_motor::variables::MOTOR_TORQUE,
+            ),
+            "wing" => Self::of::<WingFmu>(
+                spurdyn_fmu_wing::variables::HUB_SPEED,
+                spurdyn_fmu_wing::variables::REACTION_TORQUE,
+            ),
+            _ => return None,
+        })
+    }
+}
+
+fn cycle(target: &Target, api: &spurdyn_fmi2::host::Fmi2Api, log: &LogBook) -> Result<(), String> {
     let check = |what: &str, s: Status| {
         if s == Status::Ok {
             Ok(())
@@ -19,11 +58,11 @@ fn cycle(api: &spurdyn_fmi2::host::Fmi2Api, log: &LogBook) -> Result<(), String>
             Err(format!("{what}: {s:?} {:?}", log.take()))
         }
     };
-    let location = resource_location(DriveFmu::MODEL_IDENTIFIER);
+    let location = resource_location(target.identifier);
     let instance = HostInstance::instantiate(
         api,
         "leak",
-        DriveFmu::GUID,
+        target.guid,
         Some(&location),
         &log.callbacks(),
         false,
@@ -48,13 +87,13 @@ fn cycle(api: &spurdyn_fmi2::host::Fmi2Api, log: &LogBook) -> Result<(), String>
         .map_err(|s| format!("deserialize: {s:?}"))?;
     check(
         "set input",
-        instance.set_real(&[LOAD_TORQUE.value_reference()], &[0.06]),
+        instance.set_real(&[target.input.value_reference()], &[0.06]),
     )?;
     check("step", instance.do_step(t, h))?;
     check("set state", instance.set_state(copy))?;
     check("free state", instance.free_state(copy))?;
     instance
-        .get_real(&[LTE.value_reference()])
+        .get_real(&[target.output.value_reference()])
         .map_err(|s| format!("get: {s:?}"))?;
     check("terminate", instance.terminate())?;
     check("reset", instance.reset())?;
@@ -62,11 +101,13 @@ fn cycle(api: &spurdyn_fmi2::host::Fmi2Api, log: &LogBook) -> Result<(), String>
 }
 
 fn main() -> ExitCode {
-    let cycles: usize = std::env::args()
-        .nth(1)
-        .and_then(|n| n.parse().ok())
-        .unwrap_or(3);
-    let fmu = match load(DriveFmu::MODEL_IDENTIFIER) {
+    let mut args = std::env::args().skip(1);
+    let Some(target) = args.next().as_deref().and_then(Target::named) else {
+        eprintln!("usage: fmu-leak-loop drive|motor|wing [CYCLES]");
+        return ExitCode::FAILURE;
+    };
+    let cycles: usize = args.next().and_then(|n| n.parse().ok()).unwrap_or(3);
+    let fmu = match load(target.identifier) {
         Ok(fmu) => fmu,
         Err(e) => {
             eprintln!("fmu-leak-loop: {e}");
@@ -75,7 +116,7 @@ fn main() -> ExitCode {
     };
     let log = LogBook::new();
     for k in 0..cycles {
-        if let Err(e) = cycle(fmu.api(), &log) {
+        if let Err(e) = cycle(&target, fmu.api(), &log) {
             eprintln!("fmu-leak-loop: cycle {k}: {e}");
             return ExitCode::FAILURE;
         }
