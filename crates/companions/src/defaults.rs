@@ -14,6 +14,10 @@
 //! step (see [`crate::motor`]).
 
 use std::f64::consts::TAU;
+use std::sync::Arc;
+
+use spurdyn_model::DriveParams;
+use spurdyn_scenario::{Scenario, preset_text};
 
 use crate::motor::MotorParams;
 use crate::profile::SpeedProfile;
@@ -78,4 +82,16 @@ pub fn drive_sets(wing: &WingParams) -> Vec<String> {
         "load.torque={kind=\"external\"}".to_string(),
         format!("load.inertia_kg_m2={:?}", wing.hub_inertia()),
     ]
+}
+
+/// The paper drive resolved with [`drive_sets`] for `wing`: the drive
+/// between the companions.
+pub fn drive(wing: &WingParams) -> Result<Arc<DriveParams>, String> {
+    let preset = "paper-baseline";
+    let text = preset_text(preset).map_err(|e| e.to_string())?;
+    let scenario =
+        Scenario::from_toml(text, preset, &drive_sets(wing)).map_err(|e| e.to_string())?;
+    DriveParams::new(&scenario)
+        .map(Arc::new)
+        .map_err(|e| e.to_string())
 }

@@ -52,12 +52,6 @@ impl SpeedProfile {
     pub fn end(&self) -> f64 {
         self.start + 2.0 * self.ramp + self.hold
     }
-
-    /// The motor angle the profile turns through (rad): `speed (ramp + hold)`
-    /// (each raised-cosine ramp averages half the speed).
-    pub fn travel(&self) -> f64 {
-        self.speed * (self.ramp + self.hold)
-    }
 }
 
 #[cfg(test)]
@@ -110,9 +104,8 @@ mod tests {
             sum += w * PROFILE.command(k as f64 * h).0;
         }
         let angle = sum * h / 3.0;
-        assert!(
-            (angle - PROFILE.travel()).abs() < 1e-6 * PROFILE.travel(),
-            "{angle}"
-        );
+        // Each raised-cosine ramp averages half the speed.
+        let travel = PROFILE.speed * (PROFILE.ramp + PROFILE.hold);
+        assert!((angle - travel).abs() < 1e-6 * travel, "{angle}");
     }
 }

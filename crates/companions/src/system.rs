@@ -109,16 +109,20 @@ impl Coupled {
 
     /// The drive's inputs and the motor's at `y` (speed command `command`
     /// when the motor has no profile).
-    fn inputs(&self, y: &CoupledState, command: f64) -> (Inputs, MotorInputs) {
-        let (motor, wing) = Self::parts(y);
+    fn inputs(
+        &self,
+        y: &CoupledState,
+        (motor, wing): &(MotorState, WingState),
+        command: f64,
+    ) -> (Inputs, MotorInputs) {
         let motor_inputs = MotorInputs {
             speed: y[RATES],
             command,
         };
-        let torque = self.motor.output(y[TIME], &motor, &motor_inputs).torque;
+        let torque = self.motor.output(y[TIME], motor, &motor_inputs).torque;
         let drive_inputs = Inputs {
             motor_torque: torque,
-            load_torque: self.wing.reaction_torque(&wing),
+            load_torque: self.wing.reaction_torque(wing),
             omega_ref: 0.0,
         };
         (drive_inputs, motor_inputs)
@@ -143,8 +147,9 @@ impl Coupled {
 
     /// The outputs at `y`.
     pub fn sample(&self, y: &CoupledState, command: f64) -> CoupledSample {
-        let (drive_inputs, motor_inputs) = self.inputs(y, command);
-        let (motor, wing) = Self::parts(y);
+        let parts = Self::parts(y);
+        let (drive_inputs, motor_inputs) = self.inputs(y, &parts, command);
+        let (motor, wing) = parts;
         let s = sample_of(&self.drive, y[TIME], drive_part(y), &drive_inputs);
         let out = self.motor.output(y[TIME], &motor, &motor_inputs);
         CoupledSample {
@@ -171,7 +176,8 @@ impl Dynamics<COUPLED_STATES> for Coupled {
     }
 
     fn derivative(&self, y: &CoupledState, command: &f64, dy: &mut CoupledState) -> Observation {
-        let (drive_inputs, motor_inputs) = self.inputs(y, *command);
+        let parts = Self::parts(y);
+        let (drive_inputs, motor_inputs) = self.inputs(y, &parts, *command);
         let mut drive_rate: State = [0.0; STATES];
         let observation = self
             .drive
@@ -179,7 +185,7 @@ impl Dynamics<COUPLED_STATES> for Coupled {
         dy[..STATES].copy_from_slice(&drive_rate);
         let i = self.drive.ratios[2];
         let hub_acceleration = drive_rate[RATES] / i + drive_rate[RATES + 5];
-        let (motor, wing) = Self::parts(y);
+        let (motor, wing) = parts;
         let motor_rate = self.motor.derivative(y[TIME], &motor, &motor_inputs);
         dy[MOTOR] = motor_rate.integral;
         dy[MOTOR + 1] = motor_rate.current;
@@ -239,17 +245,11 @@ impl Monolithic {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::defaults::{MOTOR, WING, drive_sets};
-    use spurdyn_scenario::{Scenario, preset_text};
+    use crate::defaults::{MOTOR, WING, drive};
+    use spurdyn_scenario::Scenario;
 
     fn coupled() -> Coupled {
-        let scenario = Scenario::from_toml(
-            preset_text("paper-baseline").unwrap(),
-            "paper-baseline",
-            &drive_sets(&WING),
-        )
-        .unwrap();
-        Coupled::new(Arc::new(DriveParams::new(&scenario).unwrap()), MOTOR, WING).unwrap()
+        Coupled::new(drive(&WING).unwrap(), MOTOR, WING).unwrap()
     }
 
     #[test]

@@ -12,22 +12,11 @@
 
 use std::sync::Arc;
 
-use spurdyn_companions::defaults::{MOTOR, PROFILE, WING, drive_sets};
+use spurdyn_companions::defaults::{MOTOR, PROFILE, WING, drive};
 use spurdyn_companions::motor::MotorInputs;
 use spurdyn_companions::system::{Coupled, CoupledSample, Monolithic};
 use spurdyn_companions::wing::SampledWing;
 use spurdyn_model::{DriveParams, Inputs, IntegratorKind, Simulation};
-use spurdyn_scenario::{Scenario, preset_text};
-
-fn drive() -> Arc<DriveParams> {
-    let scenario = Scenario::from_toml(
-        preset_text("paper-baseline").unwrap(),
-        "paper-baseline",
-        &drive_sets(&WING),
-    )
-    .unwrap();
-    Arc::new(DriveParams::new(&scenario).unwrap())
-}
 
 /// (LTE, tip displacement) at every communication point of step `h` up to `stop`.
 fn cosimulate(params: &Arc<DriveParams>, h: f64, stop: f64) -> Vec<(f64, f64)> {
@@ -67,7 +56,7 @@ fn peak_to_peak(values: impl Iterator<Item = f64>) -> f64 {
 
 #[test]
 fn cosimulation_converges_to_the_monolithic_system_at_first_order() {
-    let params = drive();
+    let params = drive(&WING).unwrap();
     let stop = PROFILE.start + PROFILE.ramp;
     let finest = 2.5e-4;
     let mut monolithic = Monolithic::new(

@@ -4,13 +4,10 @@
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::Arc;
 
 use clap::Parser;
-use spurdyn_companions::defaults::{MOTOR, WING, drive_sets};
+use spurdyn_companions::defaults::{MOTOR, WING, drive};
 use spurdyn_companions::system::{Coupled, Monolithic};
-use spurdyn_model::DriveParams;
-use spurdyn_scenario::{Scenario, preset_text};
 
 /// Runs the drive + motor + wing system monolithically from rest.
 #[derive(Parser)]
@@ -39,14 +36,7 @@ fn run(args: &Args) -> Result<(), String> {
             return Err(format!("{name} = {value} is out of range: allowed > 0"));
         }
     }
-    let preset = "paper-baseline";
-    let scenario = Scenario::from_toml(
-        preset_text(preset).map_err(|e| e.to_string())?,
-        preset,
-        &drive_sets(&WING),
-    )
-    .map_err(|e| e.to_string())?;
-    let drive = Arc::new(DriveParams::new(&scenario).map_err(|e| e.to_string())?);
+    let drive = drive(&WING)?;
     let mut run = Monolithic::new(
         Coupled::new(drive, MOTOR, WING)?,
         0.0,
