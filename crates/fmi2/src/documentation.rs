@@ -18,6 +18,16 @@ fn start_text(start: &Option<Start>) -> String {
     }
 }
 
+/// `min` and `max` as the documentation shows them: `0 to 0.001`, `>= 0`.
+fn range_text(v: &Variable) -> String {
+    match (v.min, v.max) {
+        (Some(lo), Some(hi)) => format!("{lo} to {hi}"),
+        (Some(lo), None) => format!(">= {lo}"),
+        (None, Some(hi)) => format!("<= {hi}"),
+        (None, None) => String::new(),
+    }
+}
+
 fn row(v: &Variable) -> String {
     let cells = [
         v.name.to_string(),
@@ -26,6 +36,7 @@ fn row(v: &Variable) -> String {
         v.var_type.name().to_string(),
         v.unit.unwrap_or("").to_string(),
         start_text(&v.start),
+        range_text(v),
         v.description.to_string(),
     ];
     let cells: Vec<String> = cells
@@ -47,7 +58,7 @@ pub fn index_html<M: CoSimModel>(introduction: &str) -> String {
          </head>\n<body>\n{introduction}\n<h2>Variables</h2>\n\
          <p>modelIdentifier <code>{id}</code>, GUID <code>{guid}</code>, FMI 2.0 Co-Simulation.</p>\n\
          <table>\n<tr><th>name</th><th>causality</th><th>variability</th><th>type</th>\
-         <th>unit</th><th>start</th><th>description</th></tr>\n{rows}</table>\n</body>\n</html>\n",
+         <th>unit</th><th>start</th><th>range</th><th>description</th></tr>\n{rows}</table>\n</body>\n</html>\n",
         title = escape(info.model_name),
         id = escape(M::MODEL_IDENTIFIER),
         guid = escape(M::GUID),

@@ -11,7 +11,7 @@ use crate::instance::check_tables;
 use crate::logger::Category;
 use crate::model::CoSimModel;
 use crate::units::Unit;
-use crate::variables::{Causality, Initial, Start, Variable};
+use crate::variables::{Causality, Initial, Start, VarType, Variable};
 
 /// The `<CoSimulation>` capability flags: what this layer implements for
 /// every model (variable steps, FMU state get/set/serialize), and nothing
@@ -162,6 +162,15 @@ fn write_variable(xml: &mut Xml, v: &Variable) -> io::Result<()> {
         ("unit", v.unit.unwrap_or("")),
         ("displayUnit", v.display_unit.unwrap_or("")),
     ]);
+    for (name, bound) in [("min", v.min), ("max", v.max)] {
+        if let Some(x) = bound {
+            let text = match v.var_type {
+                VarType::Integer => (x as i64).to_string(),
+                _ => xs_double(x),
+            };
+            typed.push((name, text));
+        }
+    }
     if let Some(start) = v.start {
         typed.push(("start", start_text(start)));
     }

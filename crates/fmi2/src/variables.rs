@@ -168,6 +168,10 @@ pub struct Variable {
     pub display_unit: Option<&'static str>,
     /// Human-readable description; empty means none.
     pub description: &'static str,
+    /// `min` (Real and Integer; an Integer's bound is a whole number).
+    pub min: Option<f64>,
+    /// `max` (Real and Integer).
+    pub max: Option<f64>,
 }
 
 impl Variable {
@@ -259,6 +263,8 @@ const fn declare<T>(name: &'static str, var_type: VarType) -> Decl<T> {
             unit: None,
             display_unit: None,
             description: "",
+            min: None,
+            max: None,
         },
         _type: PhantomData,
     }
@@ -395,6 +401,15 @@ impl<T> Decl<T> {
     }
 }
 
+impl Decl<i32> {
+    /// `min` and `max`: the values the model accepts.
+    pub const fn range(mut self, min: i32, max: i32) -> Self {
+        self.var.min = Some(min as f64);
+        self.var.max = Some(max as f64);
+        self
+    }
+}
+
 impl Decl<f64> {
     /// Start value.
     pub const fn start(self, value: f64) -> Self {
@@ -410,6 +425,15 @@ impl Decl<f64> {
     /// `displayUnit`, one of the unit's display units.
     pub const fn display_unit(mut self, display_unit: &'static str) -> Self {
         self.var.display_unit = Some(display_unit);
+        self
+    }
+
+    /// `min` and `max` where given: the range the model accepts, in the
+    /// variable's unit (a model's own range, e.g. a scenario key's, passed
+    /// in so the XML and the model's checks come from one declaration).
+    pub const fn bounds(mut self, (min, max): (Option<f64>, Option<f64>)) -> Self {
+        self.var.min = min;
+        self.var.max = max;
         self
     }
 
@@ -633,6 +657,29 @@ fn validate_variable(
         }
         (false, None) => {}
     }
+    if (var.min.is_some() || var.max.is_some())
+        && !matches!(var.var_type, VarType::Real | VarType::Integer)
+    {
+        report("only Real and Integer variables have min/max".into());
+    }
+    if [var.min, var.max].iter().flatten().any(|b| b.is_nan()) {
+        report("min/max must be numbers".into());
+    }
+    if let (Some(lo), Some(hi)) = (var.min, var.max)
+        && lo > hi
+    {
+        report(format!("min {lo} is above max {hi}"));
+    }
+    let start = match var.start {
+        Some(Start::Real(x)) => Some(x),
+        Some(Start::Integer(i)) => Some(f64::from(i)),
+        _ => None,
+    };
+    if let Some(x) = start
+        && (var.min.is_some_and(|lo| x < lo) || var.max.is_some_and(|hi| x > hi))
+    {
+        report(format!("start value {x} is outside min/max"));
+    }
     if var.var_type != VarType::Real && (var.unit.is_some() || var.display_unit.is_some()) {
         report("only Real variables have units".into());
     }
@@ -760,6 +807,22 @@ mod tests {
         assert!(problems(vr)[0].contains("table position"));
         let name = entry(real("a\tb").parameter().start(1.0), Var::new(0));
         assert!(problems(name)[0].contains("control"));
+    }
+
+    #[test]
+    fn bounds_hold_the_start_value() {
+        let within = real("p").parameter().start(1.0);
+        let ok = entry(within.bounds((Some(0.0), Some(1.0))), Var::new(0));
+        assert!(problems(ok).is_empty());
+        let below = entry(within.bounds((Some(2.0), None)), Var::new(0));
+        assert!(problems(below)[0].contains("outside min/max"));
+        let crossed = entry(within.bounds((Some(3.0), Some(-3.0))), Var::new(0));
+        assert!(problems(crossed).iter().any(|p| p.contains("above max")));
+        let mode = entry(integer("n").parameter().start(3).range(0, 2), Var::new(0));
+        assert!(problems(mode)[0].contains("outside min/max"));
+        let mut text = entry(string("s").parameter().start("x"), Var::new(0));
+        text.min = Some(0.0);
+        assert!(problems(text)[0].contains("only Real and Integer"));
     }
 
     #[test]

@@ -154,7 +154,15 @@ fn variables_and_structure_match_the_table() {
             typed.get("displayUnit").map(String::as_str),
             var.display_unit
         );
+        for (attribute, bound) in [("min", var.min), ("max", var.max)] {
+            let written = typed.get(attribute).map(|t| t.parse::<f64>().unwrap());
+            assert_eq!(written, bound, "{} {attribute}", var.name);
+        }
     }
+    // An Integer's bounds are written as integers.
+    let substeps = scalars[4] + 1;
+    assert_eq!(els[substeps].1["min"], "1");
+    assert_eq!(els[substeps].1["max"], "1000");
     assert_eq!(els[scalars[1] + 1].1["start"], "0.5");
     assert_eq!(els[scalars[7] + 1].1["start"], "true");
 

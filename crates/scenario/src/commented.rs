@@ -1,7 +1,7 @@
 //! A preset written out in full, every key with its unit and meaning: the text
 //! `spurdyn init` prints for a user to start from.
 //!
-//! The text is generated from the preset's resolved values and [`docs`](crate::docs)
+//! The text is generated from the preset's resolved values and [the key schema](crate::schema)
 //! rather than by editing the preset's own text: a derived preset
 //! (`paper-optimized`) is a few keys over its base, and the output holds all of
 //! them in one layout, sections one key per line so each key has its comment.
@@ -13,7 +13,7 @@ use toml::de::DeTable;
 use toml::{Table, Value};
 
 use crate::ScenarioError;
-use crate::docs::{KEY_DOCS, KeyDoc, doc_for};
+use crate::schema::{KEYS, Key, doc_for};
 use crate::keypath::{Written, keys, value_at, written};
 use crate::merge::resolve_chain;
 use crate::presets::find_preset;
@@ -82,7 +82,7 @@ impl ChainPreset {
 /// sub-table), or an optional one it leaves out.
 enum Item<'t, T> {
     Present(&'t str, T),
-    Absent(&'static KeyDoc),
+    Absent(&'static Key),
 }
 
 struct Writer<'a> {
@@ -187,12 +187,12 @@ impl Writer<'_> {
     }
 
     /// An optional key the table leaves out, commented out.
-    fn absent_leaf(&mut self, doc: &KeyDoc) {
+    fn absent_leaf(&mut self, doc: &Key) {
         self.with_comment(&format!("# {} = ...", doc.name()), &describe(doc), &[]);
     }
 
     /// An optional table left out: its description and its keys, commented out.
-    fn absent_section(&mut self, doc: &KeyDoc) {
+    fn absent_section(&mut self, doc: &Key) {
         self.out.push('\n');
         let absent = doc.absent.unwrap_or_default();
         self.comment_block(&format!("{} Absent: {absent}.", doc.meaning));
@@ -200,7 +200,7 @@ impl Writer<'_> {
     }
 
     fn absent_contents(&mut self, pattern: &str) {
-        let children = || KEY_DOCS.iter().filter(move |d| d.parent() == pattern);
+        let children = || KEYS.iter().filter(move |d| d.parent() == pattern);
         if children().any(|d| !d.table) {
             // `materials.*` reads as `materials.NAME`: the name is the user's.
             let header: Vec<&str> = pattern
@@ -302,12 +302,16 @@ impl Writer<'_> {
     }
 }
 
-/// `[unit] meaning`, and what leaving the key out means for an optional one.
-fn describe(doc: &KeyDoc) -> String {
+/// `[unit] meaning; allowed RANGE`, and what leaving the key out means for an
+/// optional one.
+fn describe(doc: &Key) -> String {
     let mut text = match doc.unit() {
         Some(unit) => format!("[{unit}] {}", doc.meaning),
         None => doc.meaning.to_string(),
     };
+    if let Some(allowed) = doc.allowed() {
+        text.push_str(&format!("; allowed {allowed}"));
+    }
     if let Some(absent) = doc.absent {
         text.push_str(&format!("; absent: {absent}"));
     }
@@ -321,7 +325,7 @@ fn child<'p>(path: &[&'p str], key: &'p str) -> Vec<&'p str> {
 }
 
 /// The values and the sub-tables to print in the table at `path`, each in the
-/// order of [`KEY_DOCS`], with the optional keys the table leaves out.
+/// order of [`KEYS`], with the optional keys the table leaves out.
 /// Undocumented keys (a test keeps there from being any) come last, by name.
 fn items<'t>(
     path: &[&str],
@@ -337,7 +341,7 @@ fn items<'t>(
             _ => leaves.push((order(key), key.as_str(), Item::Present(key, value))),
         }
     }
-    for (order, doc) in KEY_DOCS.iter().enumerate() {
+    for (order, doc) in KEYS.iter().enumerate() {
         let left_out = doc.absent.is_some()
             && doc.is_child_of(path, kind)
             && !table.contains_key(doc.name())

@@ -1,15 +1,18 @@
 //! The scenario's sections as typed structs, one per TOML table.
 //!
 //! Field names are the TOML keys. Optional keys are `Option`s; every other key
-//! comes from the base scenario when the file does not give it. What users read
-//! about each key (`spurdyn init`) is in `docs.rs`; a key added here needs an
-//! entry there, or its tests fail.
+//! comes from the base scenario when the file does not give it. Each key's
+//! unit, allowed range and meaning are declared in the [key
+//! schema](crate::schema) and nowhere else; a key added here needs an entry
+//! there, or its tests fail.
 
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 use spurdyn_geometry::iso1328::Edition;
 pub use spurdyn_stiffness::{ModulusConvention, StiffnessModel};
+
+pub use crate::resolved::ContactModel;
 
 use crate::provenance::Provenance;
 
@@ -60,12 +63,12 @@ pub struct Scenario {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GearSpec {
-    /// Tooth count (5 to 10000).
+    /// Tooth count.
     pub teeth: u32,
     /// Material name: built-in `stainless-steel`, `ti6al4v`, `shaft-steel`, or a
     /// `[materials.NAME]` table.
     pub material: String,
-    /// Profile shift coefficient x (-1 to 1.5).
+    /// Profile shift coefficient x.
     pub profile_shift: f64,
     /// Shape of the gear blank, for its mass and inertia.
     pub body: BodySpec,
@@ -136,7 +139,7 @@ pub enum ErrorSpec {
     /// Amplitudes from the ISO 1328-1 tolerances of a grade: fHa = fHaT,
     /// ffa = ffaT, A_1 = FpT (the paper's use of its tolerance table).
     Iso1328 {
-        /// Accuracy grade (2013: 1 to 11; 1995: 0 to 12).
+        /// Accuracy grade.
         grade: u8,
         /// Edition, `"2013"` (default) or `"1995"`.
         #[serde(default = "default_edition")]
@@ -170,7 +173,7 @@ fn one() -> f64 {
 pub struct PairSpec {
     /// Module (mm).
     pub module_mm: f64,
-    /// Standard pressure angle (deg, 10 to 35).
+    /// Standard pressure angle (deg).
     pub pressure_angle_deg: f64,
     /// Face width (mm).
     pub face_width_mm: f64,
@@ -200,16 +203,6 @@ pub struct MaterialSpec {
     pub shear_modulus_gpa: Option<f64>,
 }
 
-/// How the mesh sees the errors of the slots in contact.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ContactModel {
-    /// Every active slot is its own contact with its own error.
-    PerPair,
-    /// One mesh spring with the stiffness-weighted error.
-    Weighted,
-}
-
 /// Mesh model choices, shared by both pairs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -223,7 +216,7 @@ pub struct MeshSpec {
     pub contact: ContactModel,
     /// Mesh damping ratio zeta_m.
     pub damping_ratio: f64,
-    /// Entry/exit smoothing ramp length in base pitches (0 to 0.25).
+    /// Entry/exit smoothing ramp length in base pitches.
     pub entry_smoothing: f64,
 }
 

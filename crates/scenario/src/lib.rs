@@ -11,13 +11,14 @@
 //! written: `my.toml:12:`, `preset paper-baseline:` or `--set gear2.teeth=3:`.
 //!
 //! [`commented_scenario`] writes a preset out with every key's unit and meaning
-//! (`spurdyn init`); the descriptions live in one table, `docs.rs`.
+//! (`spurdyn init`); every key is declared once, with its unit, range and
+//! meaning, in the [`schema`].
 //!
 //! Later layers read the typed [`Scenario`] and extend it with their own sections;
 //! the format is meant to grow by adding keys, never by changing their meaning.
 
 mod commented;
-mod docs;
+pub mod edit;
 mod error;
 pub mod format;
 mod keypath;
@@ -25,11 +26,15 @@ mod merge;
 mod presets;
 mod provenance;
 pub mod resolve;
+pub mod resolved;
+pub mod schema;
 mod validate;
 
 pub use commented::commented_scenario;
+pub use edit::{Edit, Value};
 pub use error::ScenarioError;
 pub use format::Scenario;
 pub use merge::ROOT_PRESET;
 pub use presets::{PRESETS, preset_text};
 pub use resolve::{DriveGeometry, PairStiffness, ResolvedGear};
+pub use resolved::ResolvedDrive;

@@ -1,9 +1,10 @@
-//! Reading a scenario: base chain, merge, `--set` overrides, typed deserialization.
+//! Reading a scenario: base chain, merge, edits, typed deserialization.
 
 use std::path::Path;
 
 use toml::{Table, Value};
 
+use crate::edit::Edit;
 use crate::presets::find_preset;
 use crate::provenance::{Layer, Provenance};
 use crate::{Scenario, ScenarioError};
@@ -86,45 +87,6 @@ fn resolve_at_depth(layer: Layer, depth: usize) -> Result<(Table, Vec<Layer>), S
     Ok((table, layers))
 }
 
-/// Parses the value of a `--set key=value`: TOML syntax (`19`, `0.5`, `"pem"`,
-/// `[16.0]`, `{ kind = "sine", ... }`), or a bare word taken as a string.
-fn parse_set_value(raw: &str) -> Value {
-    format!("v = {raw}")
-        .parse::<Table>()
-        .ok()
-        .and_then(|mut t| t.remove("v"))
-        .unwrap_or_else(|| Value::String(raw.to_string()))
-}
-
-/// The layer of one `--set KEY=VALUE`: the table it merges in.
-fn set_layer(assignment: &str) -> Result<Layer, ScenarioError> {
-    let bad = |key: &str, message: &str| ScenarioError::Located {
-        origin: format!("--set {assignment}"),
-        line: None,
-        error: Box::new(ScenarioError::Key {
-            key: key.to_string(),
-            message: message.to_string(),
-        }),
-    };
-    let (key, raw) = assignment
-        .split_once('=')
-        .ok_or_else(|| bad(assignment, "expected KEY=VALUE, e.g. pair1.face_width_mm=4"))?;
-    let key = key.trim();
-    let path: Vec<&str> = key.split('.').collect();
-    let Some((last, parents)) = path.split_last().filter(|_| !path.contains(&"")) else {
-        return Err(bad(key, "empty key segment"));
-    };
-    // Built from the leaf outwards: `a.b = v` is `{ a = { b = v } }`.
-    let mut table = Table::from_iter([(last.to_string(), parse_set_value(raw.trim()))]);
-    for segment in parents.iter().rev() {
-        table = Table::from_iter([(segment.to_string(), Value::Table(table))]);
-    }
-    Ok(Layer::Set {
-        assignment: assignment.to_string(),
-        table,
-    })
-}
-
 /// The field serde names in an unknown-field message (``unknown field `x`, ...``).
 fn unknown_field(message: &str) -> Option<&str> {
     message
@@ -157,27 +119,28 @@ impl Scenario {
         Self::from_layer(Layer::Preset { name, text }, &[])
     }
 
-    /// A scenario from TOML text; `origin` names it in errors. `sets` are
-    /// `KEY=VALUE` overrides applied last.
-    pub fn from_toml(text: &str, origin: &str, sets: &[String]) -> Result<Self, ScenarioError> {
+    /// A scenario from TOML text; `origin` names it in errors. `edits` are
+    /// applied last, in order.
+    pub fn from_toml(text: &str, origin: &str, edits: &[Edit]) -> Result<Self, ScenarioError> {
         let layer = Layer::Text {
             origin: origin.to_string(),
             text: text.into(),
         };
-        Self::from_layer(layer, sets)
+        Self::from_layer(layer, edits)
     }
 
-    /// `source` is a preset name or the path of a TOML file.
-    pub fn load(source: &str, sets: &[String]) -> Result<Self, ScenarioError> {
+    /// `source` is a preset name or the path of a TOML file; `edits` are
+    /// applied last, in order.
+    pub fn load(source: &str, edits: &[Edit]) -> Result<Self, ScenarioError> {
         if Path::new(source).is_file() {
             let text = std::fs::read_to_string(source).map_err(|e| ScenarioError::Io {
                 origin: source.into(),
                 message: e.to_string(),
             })?;
-            Self::from_toml(&text, source, sets)
+            Self::from_toml(&text, source, edits)
         } else {
             match find_preset(source) {
-                Ok((name, text)) => Self::from_layer(Layer::Preset { name, text }, sets),
+                Ok((name, text)) => Self::from_layer(Layer::Preset { name, text }, edits),
                 Err(_) if source.ends_with(".toml") || source.contains('/') => {
                     Err(ScenarioError::Io {
                         origin: source.into(),
@@ -189,15 +152,19 @@ impl Scenario {
         }
     }
 
-    fn from_layer(layer: Layer, sets: &[String]) -> Result<Self, ScenarioError> {
+    fn from_layer(layer: Layer, edits: &[Edit]) -> Result<Self, ScenarioError> {
         let (mut table, mut layers) = resolve_chain(layer)?;
-        for assignment in sets {
-            let set = set_layer(assignment)?;
-            if let Layer::Set { table: over, .. } = &set {
-                merge(&mut table, over.clone());
-            }
-            // The last override wins, so it is searched first.
-            layers.insert(0, set);
+        for edit in edits {
+            let over = edit.table();
+            merge(&mut table, over.clone());
+            // The last edit wins, so it is searched first.
+            layers.insert(
+                0,
+                Layer::Set {
+                    origin: edit.origin.clone(),
+                    table: over,
+                },
+            );
         }
         let provenance = Provenance::new(layers);
         let mut scenario = deserialize(table).map_err(|e| provenance.locate(e))?;

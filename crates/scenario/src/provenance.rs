@@ -33,10 +33,10 @@ pub(crate) enum Layer {
         /// Its TOML.
         text: &'static str,
     },
-    /// One `--set KEY=VALUE`.
+    /// One [`Edit`](crate::edit::Edit) (`--set KEY=VALUE`, an FMU parameter...).
     Set {
-        /// The assignment as given.
-        assignment: String,
+        /// Who made it, as errors name it (`--set KEY=VALUE`).
+        origin: String,
         /// The table it merges in (`{ pair1 = { face_width_mm = 4 } }`).
         table: Table,
     },
@@ -48,7 +48,7 @@ impl Layer {
         match self {
             Layer::Text { origin, .. } => origin.clone(),
             Layer::Preset { name, .. } => format!("preset {name}"),
-            Layer::Set { assignment, .. } => format!("--set {assignment}"),
+            Layer::Set { origin, .. } => origin.clone(),
         }
     }
 
@@ -204,7 +204,7 @@ mod tests {
         set.insert("run".into(), toml::toml! { t_end_s = 2.0 }.into());
         let p = Provenance::new(vec![
             Layer::Set {
-                assignment: "run.t_end_s=2".into(),
+                origin: "--set run.t_end_s=2".into(),
                 table: set,
             },
             text(

@@ -20,7 +20,7 @@ fn um(value: f64) -> f64 {
 }
 
 /// mm to m, correctly rounded like [`um`].
-fn mm(value: f64) -> f64 {
+pub(crate) fn mm(value: f64) -> f64 {
     value / 1e3
 }
 

@@ -43,9 +43,11 @@ fn every_key_states_its_unit_and_meaning() {
         "{text}"
     );
     // The preset's own remarks come along with their keys.
-    assert!(text.contains(
-        "face_width_mm = 3.0             # [mm] face width, 0 < b <= 2000; paper-baseline: assumed"
-    ));
+    // With the range from the key schema.
+    assert!(
+        text.contains("[mm] face width b; allowed > 0 and <= 2000 mm; paper-baseline: assumed"),
+        "{text}"
+    );
     assert!(text.contains("# Paper Table 1: PE tolerance 8 um"));
     // Floats keep the presets' exponent form.
     assert!(text.contains("inertia_kg_m2 = 2e-6 "), "{text}");
@@ -58,7 +60,9 @@ fn optional_keys_are_commented_out_with_their_default() {
     assert!(text.contains("absent: J_red w_c"), "{text}");
     assert!(text.contains("# centre_distance_mm = ..."));
     assert!(
-        text.contains("# bore_diameter_mm = ...        # [mm] bore diameter; absent: 0, no bore")
+        text.contains(
+            "# bore_diameter_mm = ...        # [mm] bore diameter; allowed >= 0 mm; absent: 0, no bore"
+        )
     );
     // A table left out is shown with its keys.
     assert!(

@@ -1,10 +1,12 @@
 //! Errors name the file and line (or preset, or `--set`) that wrote the key.
 
-use spurdyn_scenario::{Scenario, ScenarioError};
+use spurdyn_scenario::{Edit, Scenario, ScenarioError};
 
 fn error(text: &str, sets: &[&str]) -> ScenarioError {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    Scenario::from_toml(text, "my.toml", &sets).unwrap_err()
+    Edit::parse_all(&sets)
+        .and_then(|edits| Scenario::from_toml(text, "my.toml", &edits))
+        .unwrap_err()
 }
 
 fn message(text: &str) -> String {
@@ -124,7 +126,9 @@ fn over_a_preset_chain_the_users_key_names_the_users_file() {
     let m = message("base = \"paper-optimized\"\n[run]\nt_end_s = 0.5\n");
     assert_eq!(
         m,
-        "preset paper-baseline: run.settle_s = 1 is out of range: allowed 0 <= settle < t_end_s"
+        "preset paper-baseline: run.settle_s: the settling time 1 s must be less than \
+         run.t_end_s = 0.5 s (the metrics start after it): raise run.t_end_s (--t-end) or \
+         lower run.settle_s"
     );
     // A bad base is an error of the file's `base` line.
     let m = message("# x\nbase = \"paper-basline\"\n");
@@ -161,7 +165,7 @@ fn design_errors_found_later_still_name_the_line() {
     // the preset that wrote the pair's other keys.
     let geometry_error = |text: &str, sets: &[&str]| {
         let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-        let s = Scenario::from_toml(text, "my.toml", &sets).unwrap();
+        let s = Scenario::from_toml(text, "my.toml", &Edit::parse_all(&sets).unwrap()).unwrap();
         s.geometry().unwrap_err().to_string()
     };
     let m = geometry_error(
@@ -205,7 +209,7 @@ fn a_file_on_disk_is_named_by_its_path() {
 
 #[test]
 fn presets_themselves_have_no_lines() {
-    let sets = vec!["gear1.teeth=2".to_string()];
+    let sets = Edit::parse_all(&["gear1.teeth=2".to_string()]).unwrap();
     let m = Scenario::load("paper-baseline", &sets)
         .unwrap_err()
         .to_string();

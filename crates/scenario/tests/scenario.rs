@@ -2,7 +2,7 @@
 
 use spurdyn_geometry::iso1328::{Edition, ToleranceQuery, tolerances};
 use spurdyn_scenario::format::{ErrorSpec, LoadTorqueSpec};
-use spurdyn_scenario::{Scenario, ScenarioError};
+use spurdyn_scenario::{Edit, Scenario, ScenarioError};
 
 fn file(text: &str) -> Result<Scenario, ScenarioError> {
     Scenario::from_toml(text, "test.toml", &[])
@@ -159,7 +159,7 @@ fn designs_that_cannot_run_name_the_pair() {
 
 #[test]
 fn set_overrides_apply_last_with_the_same_validation() {
-    let sets = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    let sets = |v: &[&str]| v.iter().map(|s| Edit::parse(s).unwrap()).collect::<Vec<_>>();
     let s = Scenario::load(
         "paper-baseline",
         &sets(&["pair1.face_width_mm=4.5", "mesh.stiffness_model=iso6336"]),
@@ -174,7 +174,7 @@ fn set_overrides_apply_last_with_the_same_validation() {
         key_of(Scenario::load("paper-baseline", &sets(&["gear1.teeth=2"]))),
         "gear1.teeth"
     );
-    assert!(Scenario::load("paper-baseline", &sets(&["nokey"])).is_err());
+    assert!(Edit::parse("nokey").is_err());
     assert!(
         Scenario::load("paper-baseline", &sets(&["pair1.bogus=1"]))
             .unwrap_err()
@@ -307,7 +307,7 @@ fn pair_stiffness_follows_the_scenario_model() {
     assert_eq!(pair1.pem.pinion.foundation.h_fi, 1.4);
     assert!(!pair1.pem.pinion.foundation.clamped.is_empty());
 
-    let sets = |v: &str| vec![format!("mesh.stiffness_model={v}")];
+    let sets = |v: &str| vec![Edit::new("mesh.stiffness_model", v)];
     let constant = Scenario::load("paper-baseline", &sets("constant")).unwrap();
     let c = constant.pair_stiffness(&drive, 1).unwrap();
     assert_eq!(c.mesh.mean(), pem.mesh.mean());

@@ -18,13 +18,13 @@ spurdyn_fmi2::variables! {
     /// Simulation time.
     pub const TIME: RealVar = real("time").independent().unit("s").description("Simulation time");
     /// Time constant.
-    pub const TAU: RealVar = real("tau").parameter().start(0.5).unit("s").description("Time constant");
+    pub const TAU: RealVar = real("tau").parameter().start(0.5).unit("s").bounds((Some(0.0), Some(100.0))).description("Time constant");
     /// Static gain (tunable between steps).
     pub const GAIN: RealVar = real("gain").parameter().tunable().start(2.0).description("Static gain");
     /// Initial output.
     pub const Y0: RealVar = real("y0").parameter().start(0.25).unit("N.m");
     /// Internal sub-steps per communication step (must be >= 1).
-    pub const SUBSTEPS: IntegerVar = integer("substeps").parameter().start(1);
+    pub const SUBSTEPS: IntegerVar = integer("substeps").parameter().start(1).range(1, 1000);
     /// Step number at which `do_step` panics (-1: never).
     pub const PANIC_AT: IntegerVar = integer("panic_at").parameter().tunable().start(-1);
     /// Step number at which `do_step` is discarded (-1: never).

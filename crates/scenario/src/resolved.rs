@@ -1,0 +1,291 @@
+//! The scenario resolved: every value the equations of motion read, converted
+//! to SI and typed, with the materials looked up and the mesh stiffness
+//! tabulated. This is the only thing the model crate reads from a scenario, so
+//! the file format (key names, user units, `kind` tags) stays in this crate.
+
+use std::f64::consts::TAU;
+
+use serde::{Deserialize, Serialize};
+use spurdyn_stiffness::MeshStiffness;
+
+use crate::format::{DriveSpec, LoadTorqueSpec, ShaftSpec};
+use crate::resolve::{DriveGeometry, mm};
+use crate::{Scenario, ScenarioError};
+
+/// How the mesh sees the errors of the slots in contact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactModel {
+    /// Every active slot is its own contact with its own error.
+    PerPair,
+    /// One mesh spring with the stiffness-weighted error.
+    Weighted,
+}
+
+/// Which of a gear's errors the mesh sees.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ErrorsShown {
+    /// Its profile error.
+    pub profile: bool,
+    /// Its index error.
+    pub index: bool,
+}
+
+/// A solid round shaft in torsion (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ResolvedShaft {
+    /// Shear modulus of its material (Pa).
+    pub shear_modulus: f64,
+    /// Diameter (m).
+    pub diameter: f64,
+    /// Free length (m).
+    pub length: f64,
+    /// Damping ratio.
+    pub damping_ratio: f64,
+}
+
+/// How the motor torque is produced (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DriveLaw {
+    /// PI control of the motor speed.
+    SpeedServo {
+        /// Speed reference (input revolutions per second, Hz).
+        speed_hz: f64,
+        /// Proportional gain (N m s/rad); `None`: the model's default.
+        gain_kp: Option<f64>,
+        /// Integral gain (N m/rad); `None`: the model's default.
+        gain_ki: Option<f64>,
+    },
+    /// A given motor torque (N m).
+    Torque {
+        /// M0 (N m).
+        torque: f64,
+    },
+    /// The motor angle follows the speed exactly.
+    PrescribedMotion {
+        /// Speed (input revolutions per second, Hz).
+        speed_hz: f64,
+    },
+}
+
+impl DriveLaw {
+    /// The nominal input speed (Hz): the servo's reference or the prescribed
+    /// speed; a torque drive has none (0).
+    pub fn speed_hz(&self) -> f64 {
+        match *self {
+            DriveLaw::SpeedServo { speed_hz, .. } | DriveLaw::PrescribedMotion { speed_hz } => {
+                speed_hz
+            }
+            DriveLaw::Torque { .. } => 0.0,
+        }
+    }
+}
+
+/// The load torque law M5 (SI; angles in rad of the input shaft). Its
+/// value is part of the law, so it lives here with it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Load {
+    /// M5 = F_d.
+    Constant {
+        /// F_d (N m).
+        #[serde(rename = "torque_nm")]
+        torque: f64,
+    },
+    /// M5 = 2 F_d theta0 / theta0_end.
+    Linear {
+        /// F_d (N m).
+        #[serde(rename = "mean_nm")]
+        mean: f64,
+        /// theta0 at the end of the run at the nominal speed (rad).
+        #[serde(rename = "theta_end_rad")]
+        theta_end: f64,
+    },
+    /// M5 = F_d + A sin(2 pi f theta0 + phi).
+    Sine {
+        /// F_d (N m).
+        #[serde(rename = "mean_nm")]
+        mean: f64,
+        /// A (N m).
+        #[serde(rename = "amplitude_nm")]
+        amplitude: f64,
+        /// f (cycles per radian of input angle).
+        #[serde(rename = "frequency_cycles_per_rad")]
+        frequency: f64,
+        /// phi (rad).
+        #[serde(rename = "phase_rad")]
+        phase: f64,
+    },
+    /// M5 is an input.
+    External,
+}
+
+impl Load {
+    /// dM5 / d theta0 (N m/rad).
+    #[inline]
+    pub fn slope(&self, theta0: f64) -> f64 {
+        match *self {
+            Load::Linear { mean, theta_end } => 2.0 * mean / theta_end,
+            Load::Sine {
+                amplitude,
+                frequency,
+                phase,
+                ..
+            } => amplitude * TAU * frequency * (TAU * frequency * theta0 + phase).cos(),
+            Load::Constant { .. } | Load::External => 0.0,
+        }
+    }
+
+    /// M5 at input angle `theta0`, with `external` the input value.
+    #[inline]
+    pub fn torque(&self, theta0: f64, external: f64) -> f64 {
+        match *self {
+            Load::Constant { torque } => torque,
+            Load::Linear { mean, theta_end } => 2.0 * mean * theta0 / theta_end,
+            Load::Sine {
+                mean,
+                amplitude,
+                frequency,
+                phase,
+            } => mean + amplitude * (TAU * frequency * theta0 + phase).sin(),
+            Load::External => external,
+        }
+    }
+}
+
+/// Run length and output (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ResolvedRun {
+    /// Simulated time (s).
+    pub t_end: f64,
+    /// Start of the analysis window (s).
+    pub settle: f64,
+    /// Output samples per second.
+    pub output_rate: f64,
+}
+
+/// Everything the equations of motion take from a scenario, in SI units.
+#[derive(Debug, Clone)]
+pub struct ResolvedDrive {
+    /// Pairs, gears (bodies, materials, errors with their phases), mesh maps.
+    pub geometry: DriveGeometry,
+    /// The mesh stiffness of each pair, of the scenario's model.
+    pub stiffness: [MeshStiffness; 2],
+    /// Which errors of gears 1-4 the meshes see.
+    pub errors_shown: [ErrorsShown; 4],
+    /// Motor rotor inertia J0 (kg m^2).
+    pub motor_inertia: f64,
+    /// Load inertia J5 (kg m^2).
+    pub load_inertia: f64,
+    /// Input, mid and output shafts.
+    pub shafts: [ResolvedShaft; 3],
+    /// Bearing stiffness of every gear in both directions (N/m).
+    pub bearing_stiffness: f64,
+    /// Bearing damping ratio.
+    pub bearing_damping_ratio: f64,
+    /// Mesh damping ratio of both meshes.
+    pub mesh_damping_ratio: f64,
+    /// Contact formulation of both meshes.
+    pub contact: ContactModel,
+    /// Motor torque law.
+    pub drive: DriveLaw,
+    /// Load torque law.
+    pub load: Load,
+    /// Run length and output.
+    pub run: ResolvedRun,
+}
+
+impl Scenario {
+    /// Resolves the scenario into the SI values the model uses; an error names
+    /// the key at fault and where it was written.
+    pub fn resolve(&self) -> Result<ResolvedDrive, ScenarioError> {
+        let geometry = self.geometry()?;
+        let stiffness = [
+            self.pair_stiffness(&geometry, 0)?.mesh,
+            self.pair_stiffness(&geometry, 1)?.mesh,
+        ];
+        let errors_shown = [&self.gear1, &self.gear2, &self.gear3, &self.gear4].map(|g| {
+            ErrorsShown {
+                profile: g.enable_profile_error,
+                index: g.enable_index_error,
+            }
+        });
+        let shaft = |key: &str, spec: &ShaftSpec| -> Result<ResolvedShaft, ScenarioError> {
+            let material = self.material(&spec.material, &format!("{key}.material"))?;
+            Ok(ResolvedShaft {
+                shear_modulus: material.shear_modulus,
+                diameter: mm(spec.diameter_mm),
+                length: mm(spec.length_mm),
+                damping_ratio: spec.damping_ratio,
+            })
+        };
+        let shafts = [
+            shaft("shafts.input", &self.shafts.input)?,
+            shaft("shafts.mid", &self.shafts.mid)?,
+            shaft("shafts.output", &self.shafts.output)?,
+        ];
+        let drive = match self.drive {
+            DriveSpec::SpeedServo {
+                speed_rev_s,
+                gain_kp,
+                gain_ki,
+            } => DriveLaw::SpeedServo {
+                speed_hz: speed_rev_s,
+                gain_kp,
+                gain_ki,
+            },
+            DriveSpec::Torque { torque_nm } => DriveLaw::Torque { torque: torque_nm },
+            DriveSpec::PrescribedMotion { speed_rev_s } => DriveLaw::PrescribedMotion {
+                speed_hz: speed_rev_s,
+            },
+        };
+        let run = ResolvedRun {
+            t_end: self.run.t_end_s,
+            settle: self.run.settle_s,
+            output_rate: self.run.output_rate_hz,
+        };
+        let load = match self.load.torque {
+            LoadTorqueSpec::Constant { torque_nm } => Load::Constant { torque: torque_nm },
+            LoadTorqueSpec::Linear { mean_nm } => {
+                let theta_end = TAU * drive.speed_hz() * run.t_end;
+                if theta_end.abs() < f64::MIN_POSITIVE {
+                    return Err(self.locate(ScenarioError::Design {
+                        key: "load.torque".into(),
+                        message: "a linear load needs a non-zero input speed (it is defined over the input angle of the run)".into(),
+                    }));
+                }
+                Load::Linear {
+                    mean: mean_nm,
+                    theta_end,
+                }
+            }
+            LoadTorqueSpec::Sine {
+                mean_nm,
+                amplitude_nm,
+                frequency_cycles_per_rad,
+                phase_deg,
+            } => Load::Sine {
+                mean: mean_nm,
+                amplitude: amplitude_nm,
+                frequency: frequency_cycles_per_rad,
+                phase: phase_deg.to_radians(),
+            },
+            LoadTorqueSpec::External {} => Load::External,
+        };
+        Ok(ResolvedDrive {
+            geometry,
+            stiffness,
+            errors_shown,
+            motor_inertia: self.motor.inertia_kg_m2,
+            load_inertia: self.load.inertia_kg_m2,
+            shafts,
+            bearing_stiffness: self.bearings.stiffness_n_per_m,
+            bearing_damping_ratio: self.bearings.damping_ratio,
+            mesh_damping_ratio: self.mesh.damping_ratio,
+            contact: self.mesh.contact,
+            drive,
+            load,
+            run,
+        })
+    }
+}
