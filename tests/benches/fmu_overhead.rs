@@ -21,7 +21,12 @@ const H: f64 = 1e-3;
 /// Wall time of the model crate stepped directly, reading a sample per step.
 fn native() -> (f64, f64) {
     let start = Instant::now();
-    let params = Arc::new(DriveParams::new(&Scenario::preset("paper-baseline").unwrap()).unwrap());
+    let params = Arc::new(DriveParams::new(
+        Scenario::preset("paper-baseline")
+            .unwrap()
+            .resolve()
+            .unwrap(),
+    ));
     // The inputs the FMU holds at its start values.
     let mut inputs = Inputs::nominal(&params);
     inputs.load_torque = 0.05;

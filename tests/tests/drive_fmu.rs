@@ -7,7 +7,7 @@ use spurdyn_fmi2::{CoSimModel, Status};
 use spurdyn_fmu_drive::DriveFmu;
 use spurdyn_fmu_drive::variables::*;
 use spurdyn_model::{DriveParams, Inputs, IntegratorKind, Simulation};
-use spurdyn_scenario::Scenario;
+use spurdyn_scenario::{Edit, Scenario, Value};
 use spurdyn_tests::{
     assert_initialization_fails, assert_life_cycles_leak_nothing, assert_misuse_suite_passes, bits,
     instantiate, load,
@@ -59,13 +59,9 @@ fn the_fmpy_call_sequence_reproduces_the_model_run_bit_for_bit() {
     ok(fmu_run.set_real(&[LOAD_TORQUE.value_reference()], &[load_torque(0)]));
     ok(fmu_run.exit_initialization_mode());
 
-    let scenario = Scenario::from_toml(
-        spurdyn_scenario::preset_text("paper-baseline").unwrap(),
-        "test",
-        &["load.torque={kind=\"external\"}".into()],
-    )
-    .unwrap();
-    let params = Arc::new(DriveParams::new(&scenario).unwrap());
+    let external = Edit::new("load.torque", Value::kind("external", &[]));
+    let scenario = Scenario::load("paper-baseline", &[external]).unwrap();
+    let params = Arc::new(DriveParams::new(scenario.resolve().unwrap()));
     let mut inputs = Inputs::nominal(&params);
     inputs.load_torque = load_torque(0);
     let mut direct = Simulation::at_equilibrium(params, IntegratorKind::Fast, 0.0, inputs);

@@ -19,6 +19,7 @@ commands:
   fmu     build and package target/fmu/SpurDynDrive.fmu
   fmu --all
           the same for all FMUs: SpurDynDrive, SpurDynMotor, SpurDynSolarWing
+  docs    regenerate docs/scenario-keys.md from the scenario key schema
   help    this text";
 
 /// The workspace root (xtask lives one level below it).
@@ -31,9 +32,15 @@ fn root() -> PathBuf {
 
 /// Runs `program` with `args` in the workspace root, echoing the command.
 fn run(program: &str, args: &[&str]) -> Result<(), String> {
+    run_with(program, args, &[])
+}
+
+/// [`run`] with environment variables `env` set.
+fn run_with(program: &str, args: &[&str], env: &[(&str, &str)]) -> Result<(), String> {
     eprintln!("xtask: {program} {}", args.join(" "));
     let status = Command::new(program)
         .args(args)
+        .envs(env.iter().copied())
         .current_dir(root())
         .status()
         .map_err(|e| format!("cannot start {program}: {e}"))?;
@@ -48,6 +55,20 @@ fn run(program: &str, args: &[&str]) -> Result<(), String> {
 fn cargo(args: &[&str]) -> Result<(), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
     run(&cargo, args)
+}
+
+/// The page of scenario keys is written by the test that checks it is
+/// current, so page and check cannot disagree.
+fn docs() -> Result<(), String> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
+    let args = [
+        "test",
+        "-p",
+        "spurdyn-scenario",
+        "--lib",
+        "the_page_of_keys",
+    ];
+    run_with(&cargo, &args, &[("SPURDYN_WRITE_DOCS", "1")])
 }
 
 fn test() -> Result<(), String> {
@@ -86,6 +107,7 @@ fn main() -> ExitCode {
     let command = args.next();
     let result = match command.as_deref() {
         Some("test") => test(),
+        Some("docs") => docs(),
         Some("fmu") => match args.next().as_deref() {
             None => fmu::package_default().map(|_| ()),
             Some("--all") => fmu::package_all().map(|_| ()),

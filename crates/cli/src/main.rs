@@ -27,7 +27,7 @@ use std::io::Write;
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
-use spurdyn_scenario::Scenario;
+use spurdyn_scenario::{Edit, Scenario};
 
 /// Dynamics of precision spur gear drives.
 #[derive(Debug, Parser)]
@@ -79,9 +79,14 @@ pub struct ScenarioArgs {
 }
 
 impl ScenarioArgs {
+    /// The `--set`s as edits: the one place they are parsed.
+    pub fn edits(&self) -> Result<Vec<Edit>, String> {
+        Edit::parse_all(&self.sets).map_err(|e| e.to_string())
+    }
+
     /// Loads and validates the scenario.
     pub fn load(&self) -> Result<Scenario, String> {
-        Scenario::load(&self.scenario, &self.sets).map_err(|e| e.to_string())
+        Scenario::load(&self.scenario, &self.edits()?).map_err(|e| e.to_string())
     }
 }
 

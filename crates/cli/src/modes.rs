@@ -33,7 +33,7 @@ struct ModeReport {
 /// Runs the command.
 pub fn run(args: &ModesArgs) -> Result<String, String> {
     let scenario = args.scenario.load()?;
-    let p = DriveParams::new(&scenario).map_err(|e| e.to_string())?;
+    let p = DriveParams::new(scenario.resolve().map_err(|e| e.to_string())?);
     let modes = p.modes().map_err(|e| e.to_string())?;
     let mass = p.linearized().mass;
     let reports: Vec<ModeReport> = modes

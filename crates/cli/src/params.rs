@@ -21,7 +21,7 @@ pub struct ParamsArgs {
 /// Runs the command.
 pub fn run(args: &ParamsArgs) -> Result<String, String> {
     let scenario = args.scenario.load()?;
-    let p = DriveParams::new(&scenario).map_err(|e| e.to_string())?;
+    let p = DriveParams::new(scenario.resolve().map_err(|e| e.to_string())?);
     if args.json {
         return crate::to_json(&p);
     }

@@ -13,6 +13,7 @@ use spurdyn_model::integrator::Stats;
 use spurdyn_model::metrics::{Metrics, metrics};
 use spurdyn_model::simulation::sample_of;
 use spurdyn_model::{DriveParams, Inputs, IntegratorKind, Sample, Simulation};
+use spurdyn_scenario::{Edit, Scenario};
 
 use crate::figures::{AngleUnit, FigureOptions};
 use crate::plot::Scale;
@@ -78,19 +79,19 @@ impl Mode {
     }
 }
 
-/// Loads `source` with `sets` (and `--t-end` as `run.t_end_s`) and resolves it.
+/// Loads `source` with `edits` (and `--t-end` as `run.t_end_s`) and resolves it.
 pub fn resolve(
     source: &str,
-    sets: &[String],
+    edits: &[Edit],
     t_end: Option<f64>,
 ) -> Result<Arc<DriveParams>, String> {
-    let mut sets = sets.to_vec();
+    let mut edits = edits.to_vec();
     if let Some(t) = t_end {
-        sets.push(format!("run.t_end_s={t:e}"));
+        edits.push(Edit::new("run.t_end_s", t).by(format!("--t-end {t}")));
     }
-    let scenario = spurdyn_scenario::Scenario::load(source, &sets).map_err(|e| e.to_string())?;
-    DriveParams::new(&scenario)
-        .map(Arc::new)
+    Scenario::load(source, &edits)
+        .and_then(|scenario| scenario.resolve())
+        .map(|resolved| Arc::new(DriveParams::new(resolved)))
         .map_err(|e| e.to_string())
 }
 

@@ -53,7 +53,7 @@ fn report(out: &std::path::Path, m: &spurdyn_model::metrics::Metrics) -> String 
 pub fn simulate(args: &SimulateArgs) -> Result<String, String> {
     let mode = Mode::Dynamic(args.dynamic.kind()?);
     let s = &args.scenario;
-    let p = run::resolve(&s.scenario, &s.sets, args.dynamic.t_end)?;
+    let p = run::resolve(&s.scenario, &s.edits()?, args.dynamic.t_end)?;
     let bar = crate::progress::Progress::time(p.t_end, args.quiet);
     let result = run::execute(&p, mode, &|t| bar.at(t))?;
     bar.finish();
@@ -72,7 +72,7 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, String> {
 /// speed reaches at each output time.
 pub fn static_te(args: &StaticArgs) -> Result<String, String> {
     let s = &args.scenario;
-    let p = run::resolve(&s.scenario, &s.sets, args.t_end)?;
+    let p = run::resolve(&s.scenario, &s.edits()?, args.t_end)?;
     let result = run::execute(&p, Mode::Static, &|_| {})?;
     run::write(
         &args.out,

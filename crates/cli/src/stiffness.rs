@@ -7,14 +7,15 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 use spurdyn_geometry::mesh_map::MAX_SLOTS;
-use spurdyn_scenario::PairStiffness;
+use spurdyn_scenario::{Edit, PairStiffness};
 use spurdyn_stiffness::damping::{equivalent_mass, mesh_damping};
 
 use crate::ScenarioArgs;
 use crate::plot::{LineChart, Series, write_line_chart};
 
 /// The band around ISO 6336's c_gamma_alpha b inside which a potential-energy
-/// mean is plausible (MODEL.md's sanity check).
+/// mean is plausible: docs/model.md ("Mesh stiffness") compares the two, and a
+/// mean outside the band is flagged as a likely input error.
 const SANITY_FACTOR: f64 = 1.5;
 
 /// Stiffness model selectable on the command line.
@@ -94,15 +95,15 @@ struct Report {
 
 /// Runs the command.
 pub fn run(args: &StiffnessArgs) -> Result<String, String> {
-    let mut scenario_args = args.scenario.sets.clone();
+    let mut edits = args.scenario.edits()?;
     if let Some(model) = args.model {
         let name = match model {
             Model::Pem => "pem",
             Model::Iso6336 => "iso6336",
         };
-        scenario_args.push(format!("mesh.stiffness_model={name}"));
+        edits.push(Edit::new("mesh.stiffness_model", name).by(format!("--model {name}")));
     }
-    let scenario = spurdyn_scenario::Scenario::load(&args.scenario.scenario, &scenario_args)
+    let scenario = spurdyn_scenario::Scenario::load(&args.scenario.scenario, &edits)
         .map_err(|e| e.to_string())?;
     let drive = scenario.geometry().map_err(|e| e.to_string())?;
     let index = usize::from(args.pair - 1);

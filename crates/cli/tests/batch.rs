@@ -13,7 +13,7 @@ use spurdyn_model::DriveParams;
 use spurdyn_model::Inputs;
 use spurdyn_model::metrics::metrics;
 use spurdyn_model::simulation::sample_of;
-use spurdyn_scenario::Scenario;
+use spurdyn_scenario::{Edit, Scenario};
 
 fn ok(args: &[&str]) -> String {
     let out = spurdyn(args);
@@ -304,13 +304,17 @@ fn monte_carlo_rows_are_the_directly_computed_kinematic_te() {
     let mut direct = Vec::new();
     for (k, line) in csv.lines().skip(1).enumerate() {
         let seed = 40 + k as u64;
-        let mut sets: Vec<String> = KINEMATIC_IE
+        let mut edits: Vec<Edit> = KINEMATIC_IE
             .windows(2)
             .filter(|w| w[0] == "--set")
-            .map(|w| w[1].to_string())
+            .map(|w| Edit::parse(w[1]).unwrap())
             .collect();
-        sets.extend(["run.t_end_s=2".to_string(), format!("error_seed={seed}")]);
-        let p = DriveParams::new(&Scenario::load("paper-baseline", &sets).unwrap()).unwrap();
+        edits.extend([
+            Edit::new("run.t_end_s", 2.0),
+            Edit::new("error_seed", seed as i64),
+        ]);
+        let scenario = Scenario::load("paper-baseline", &edits).unwrap();
+        let p = DriveParams::new(scenario.resolve().unwrap());
         let inputs = Inputs {
             motor_torque: 0.0,
             load_torque: 0.0,

@@ -1,7 +1,7 @@
 //! The default companions: a motor and a wing for the paper's drive, and the
 //! drive set up to run between them.
 //!
-//! The wing: 50 kg m2 about the drive axis in all (MODEL.md's load inertia),
+//! The wing: 50 kg m2 about the drive axis in all (the paper preset's load inertia),
 //! of which three cantilever bending modes carry 20, 4 and 1 kg m2 at 0.8,
 //! 4.5 and 12 Hz with 2 % damping; the 25 kg m2 left turn rigidly with the
 //! hub and are the drive's J5. The bearings and harness resist with the
@@ -17,7 +17,7 @@ use std::f64::consts::TAU;
 use std::sync::Arc;
 
 use spurdyn_model::DriveParams;
-use spurdyn_scenario::{Scenario, preset_text};
+use spurdyn_scenario::{Edit, Scenario, Value};
 
 use crate::motor::MotorParams;
 use crate::profile::SpeedProfile;
@@ -73,25 +73,23 @@ pub const MOTOR: MotorParams = MotorParams {
     profile: Some(PROFILE),
 };
 
-/// The scenario assignments (over `paper-baseline`) that make the drive
-/// take its motor torque and its load from the companions, with the wing's
-/// hub as its load inertia.
-pub fn drive_sets(wing: &WingParams) -> Vec<String> {
+/// The scenario edits (over `paper-baseline`) that make the drive take its
+/// motor torque and its load from the companions, with the wing's hub as its
+/// load inertia.
+pub fn drive_edits(wing: &WingParams) -> Vec<Edit> {
+    let origin = "the companions' drive";
     vec![
-        "drive={kind=\"torque\",torque_nm=0.0}".to_string(),
-        "load.torque={kind=\"external\"}".to_string(),
-        format!("load.inertia_kg_m2={:?}", wing.hub_inertia()),
+        Edit::new("drive", Value::kind("torque", &[("torque_nm", 0.0.into())])).by(origin),
+        Edit::new("load.torque", Value::kind("external", &[])).by(origin),
+        Edit::new("load.inertia_kg_m2", wing.hub_inertia()).by(origin),
     ]
 }
 
-/// The paper drive resolved with [`drive_sets`] for `wing`: the drive
+/// The paper drive resolved with [`drive_edits`] for `wing`: the drive
 /// between the companions.
 pub fn drive(wing: &WingParams) -> Result<Arc<DriveParams>, String> {
-    let preset = "paper-baseline";
-    let text = preset_text(preset).map_err(|e| e.to_string())?;
-    let scenario =
-        Scenario::from_toml(text, preset, &drive_sets(wing)).map_err(|e| e.to_string())?;
-    DriveParams::new(&scenario)
-        .map(Arc::new)
+    Scenario::load("paper-baseline", &drive_edits(wing))
+        .and_then(|scenario| scenario.resolve())
+        .map(|resolved| Arc::new(DriveParams::new(resolved)))
         .map_err(|e| e.to_string())
 }

@@ -285,8 +285,12 @@ mod tests {
 
     #[test]
     fn a_drive_that_makes_its_own_torque_is_refused() {
-        let drive =
-            Arc::new(DriveParams::new(&Scenario::preset("paper-baseline").unwrap()).unwrap());
+        let drive = Arc::new(DriveParams::new(
+            Scenario::preset("paper-baseline")
+                .unwrap()
+                .resolve()
+                .unwrap(),
+        ));
         let e = Coupled::new(drive, MOTOR, WING).unwrap_err();
         assert!(e.contains("drive.kind"), "{e}");
     }

@@ -9,7 +9,7 @@ use std::f64::consts::PI;
 
 #[test]
 fn paper_contact_ratios() {
-    // MODEL.md / the issue: 1.6851 and 1.7355.
+    // The contact ratios docs/model.md quotes ("One pair on its line of action"): 1.6851 and 1.7355.
     assert!(
         (pair1().contact_ratio - 1.6851).abs() < 1e-4,
         "{}",

@@ -32,8 +32,8 @@ fn main() {
         .skip(1)
         .find(|a| !a.starts_with('-'))
         .unwrap_or_else(|| "paper-baseline".into());
-    let p =
-        Arc::new(DriveParams::new(&Scenario::preset(&preset).expect("preset")).expect("resolves"));
+    let scenario = Scenario::preset(&preset).expect("preset");
+    let p = Arc::new(DriveParams::new(scenario.resolve().expect("resolves")));
     println!(
         "{preset}: {} s simulated, output {} Hz",
         p.t_end, p.output_rate

@@ -13,8 +13,8 @@
 use serde::Serialize;
 use spurdyn_geometry::mesh_map::MAX_SLOTS;
 use spurdyn_geometry::{MeshMap, MeshPosition};
-use spurdyn_scenario::format::ContactModel;
-use spurdyn_scenario::{DriveGeometry, Scenario, ScenarioError};
+use spurdyn_scenario::DriveGeometry;
+use spurdyn_scenario::resolved::{ContactModel, ErrorsShown};
 use spurdyn_stiffness::MeshStiffness;
 use spurdyn_stiffness::damping::equivalent_mass;
 use spurdyn_stiffness::table::Table;
@@ -93,28 +93,22 @@ pub struct MeshModel {
 }
 
 impl MeshModel {
-    /// Mesh `index` (0, 1) of the drive; `inertias` are the pinion's and wheel's.
+    /// Mesh `index` (0, 1) of the drive with its `stiffness`; `shown` says
+    /// which errors of its pinion and wheel it sees, `inertias` are theirs.
     pub fn new(
-        scenario: &Scenario,
         geometry: &DriveGeometry,
         index: usize,
+        stiffness: MeshStiffness,
+        shown: [ErrorsShown; 2],
         inertias: [f64; 2],
-    ) -> Result<Self, ScenarioError> {
+        damping_ratio: f64,
+        contact: ContactModel,
+    ) -> Self {
         let pair = &geometry.pairs[index];
-        let stiffness = scenario.pair_stiffness(geometry, index)?.mesh;
-        let gear_specs = [
-            &scenario.gear1,
-            &scenario.gear2,
-            &scenario.gear3,
-            &scenario.gear4,
-        ];
-        let (pinion_spec, wheel_spec) = (gear_specs[2 * index], gear_specs[2 * index + 1]);
+        let [pinion_shown, wheel_shown] = shown;
         let errors = geometry.pair_errors(index);
         let loa = pair.loa_length;
-        let (pe_p, pe_w) = (
-            pinion_spec.enable_profile_error,
-            wheel_spec.enable_profile_error,
-        );
+        let (pe_p, pe_w) = (pinion_shown.profile, wheel_shown.profile);
         let profile = Table::new(
             |s| {
                 let p = if pe_p {
@@ -151,16 +145,13 @@ impl MeshModel {
         .collect();
         breakpoints.sort_by(f64::total_cmp);
         breakpoints.dedup();
-        Ok(Self {
+        Self {
             map: geometry.maps[index],
             mean_stiffness: stiffness.mean(),
             stiffness,
             profile,
-            index_pinion: index_table(
-                pinion_spec.enable_index_error,
-                &errors.pinion.index_by_tooth,
-            ),
-            index_wheel: index_table(wheel_spec.enable_index_error, &errors.wheel.index_by_tooth),
+            index_pinion: index_table(pinion_shown.index, &errors.pinion.index_by_tooth),
+            index_wheel: index_table(wheel_shown.index, &errors.wheel.index_by_tooth),
             beta: geometry.normal_backlash[index] / 2.0,
             equivalent_mass: equivalent_mass(
                 inertias[0],
@@ -168,10 +159,10 @@ impl MeshModel {
                 pair.pinion.base_radius,
                 pair.wheel.base_radius,
             ),
-            damping_ratio: scenario.mesh.damping_ratio,
-            contact: scenario.mesh.contact,
+            damping_ratio,
+            contact,
             breakpoints,
-        })
+        }
     }
 
     /// Per-slot stiffness and composite error at `pos`, and the slot count.
@@ -359,7 +350,7 @@ impl MeshModel {
 }
 
 /// Spring and damping parts combined so that damping never exceeds the spring
-/// part and the contact never pulls (MODEL.md section 6).
+/// part and the contact never pulls (docs/model.md, "The dynamic model").
 #[inline]
 fn combine(spring: f64, damping: f64) -> f64 {
     if spring > 0.0 {

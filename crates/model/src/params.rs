@@ -1,14 +1,18 @@
 //! Resolved parameters: every number the equations of motion use, derived once
-//! from a scenario and held in SI units.
+//! from a resolved scenario (SI already) and held in SI units.
 //!
-//! Building `DriveParams` is the only place where the scenario's user-facing
-//! keys meet the physics; the right-hand side reads plain fields.
+//! The scenario crate converts the user's keys and units
+//! (`Scenario::resolve`); here the SI values become the equations' own
+//! quantities (shaft stiffness, damping coefficients, default servo gains), so
+//! the right-hand side reads plain fields.
 
 use std::f64::consts::{PI, TAU};
 
 use serde::Serialize;
-use spurdyn_scenario::format::{DriveSpec, LoadTorqueSpec};
-use spurdyn_scenario::{DriveGeometry, Scenario, ScenarioError};
+use spurdyn_scenario::DriveGeometry;
+pub use spurdyn_scenario::resolved::Load;
+use spurdyn_scenario::resolved::{DriveLaw, ResolvedDrive};
+use spurdyn_stiffness::MeshStiffness;
 
 use crate::mesh::MeshModel;
 
@@ -64,77 +68,6 @@ pub enum Drive {
     },
     /// theta0 = omega_ref t; M0 is the reaction.
     PrescribedMotion,
-}
-
-/// The load torque M5 law.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum Load {
-    /// M5 = F_d.
-    Constant {
-        /// F_d (N m).
-        #[serde(rename = "torque_nm")]
-        torque: f64,
-    },
-    /// M5 = 2 F_d theta0 / theta0_end.
-    Linear {
-        /// F_d (N m).
-        #[serde(rename = "mean_nm")]
-        mean: f64,
-        /// theta0 at the end of the run (rad).
-        #[serde(rename = "theta_end_rad")]
-        theta_end: f64,
-    },
-    /// M5 = F_d + A sin(2 pi f theta0 + phi).
-    Sine {
-        /// F_d (N m).
-        #[serde(rename = "mean_nm")]
-        mean: f64,
-        /// A (N m).
-        #[serde(rename = "amplitude_nm")]
-        amplitude: f64,
-        /// f (cycles per radian of input angle).
-        #[serde(rename = "frequency_cycles_per_rad")]
-        frequency: f64,
-        /// phi (rad).
-        #[serde(rename = "phase_rad")]
-        phase: f64,
-    },
-    /// M5 is an input.
-    External,
-}
-
-impl Load {
-    /// dM5 / d theta0 (N m/rad).
-    #[inline]
-    pub fn slope(&self, theta0: f64) -> f64 {
-        match *self {
-            Load::Linear { mean, theta_end } => 2.0 * mean / theta_end,
-            Load::Sine {
-                amplitude,
-                frequency,
-                phase,
-                ..
-            } => amplitude * TAU * frequency * (TAU * frequency * theta0 + phase).cos(),
-            Load::Constant { .. } | Load::External => 0.0,
-        }
-    }
-
-    /// M5 at input angle `theta0`, with `external` the input value.
-    #[inline]
-    pub fn torque(&self, theta0: f64, external: f64) -> f64 {
-        match *self {
-            Load::Constant { torque } => torque,
-            Load::Linear { mean, theta_end } => 2.0 * mean * theta0 / theta_end,
-            Load::Sine {
-                mean,
-                amplitude,
-                frequency,
-                phase,
-            } => mean + amplitude * (TAU * frequency * theta0 + phase).sin(),
-            Load::External => external,
-        }
-    }
 }
 
 /// Named frequencies of the drive at a given input speed (Hz).
@@ -236,17 +169,31 @@ pub struct DriveParams {
 pub const SERVO_BANDWIDTH: f64 = TAU * 5.0;
 
 impl DriveParams {
-    /// Resolves `scenario`.
-    pub fn new(scenario: &Scenario) -> Result<Self, ScenarioError> {
-        let geometry = scenario.geometry()?;
+    /// The parameters of a resolved scenario (`Scenario::resolve`).
+    pub fn new(resolved: ResolvedDrive) -> Self {
+        let ResolvedDrive {
+            geometry,
+            stiffness,
+            errors_shown,
+            motor_inertia,
+            load_inertia,
+            shafts: shaft_specs,
+            bearing_stiffness: k_b,
+            bearing_damping_ratio,
+            mesh_damping_ratio,
+            contact,
+            drive: drive_law,
+            load,
+            run,
+        } = resolved;
         let gears = &geometry.gears;
         let inertia = [
-            scenario.motor.inertia_kg_m2,
+            motor_inertia,
             gears[0].body.inertia,
             gears[1].body.inertia,
             gears[2].body.inertia,
             gears[3].body.inertia,
-            scenario.load.inertia_kg_m2,
+            load_inertia,
         ];
         let mass = [0, 1, 2, 3].map(|i| gears[i].body.mass);
         let [p1, p2] = &geometry.pairs;
@@ -257,104 +204,79 @@ impl DriveParams {
             p2.wheel.base_radius,
         ];
         let (i1, i2) = (p1.ratio, p2.ratio);
-        let specs = [
-            &scenario.shafts.input,
-            &scenario.shafts.mid,
-            &scenario.shafts.output,
-        ];
         let joined = [(0, 1), (2, 3), (4, 5)];
-        let mut shafts = Vec::with_capacity(3);
-        for (index, (spec, (a, b))) in specs.into_iter().zip(joined).enumerate() {
-            let key = ["shafts.input", "shafts.mid", "shafts.output"][index];
-            let material = scenario.material(&spec.material, &format!("{key}.material"))?;
-            shafts.push(Shaft::new(
-                material.shear_modulus,
-                spec.diameter_mm / 1e3,
-                spec.length_mm / 1e3,
+        let shafts = [0, 1, 2].map(|k| {
+            let (spec, (a, b)) = (shaft_specs[k], joined[k]);
+            Shaft::new(
+                spec.shear_modulus,
+                spec.diameter,
+                spec.length,
                 spec.damping_ratio,
                 inertia[a],
                 inertia[b],
-            ));
-        }
-        let k_b = scenario.bearings.stiffness_n_per_m;
+            )
+        });
         let bearings = mass.map(|m| Bearing {
             stiffness: k_b,
-            damping: 2.0 * scenario.bearings.damping_ratio * (k_b * m).sqrt(),
+            damping: 2.0 * bearing_damping_ratio * (k_b * m).sqrt(),
         });
+        let [stiffness1, stiffness2] = stiffness;
+        let mesh = |index: usize, stiffness: MeshStiffness, inertias: [f64; 2]| {
+            let shown = [errors_shown[2 * index], errors_shown[2 * index + 1]];
+            MeshModel::new(
+                &geometry,
+                index,
+                stiffness,
+                shown,
+                inertias,
+                mesh_damping_ratio,
+                contact,
+            )
+        };
         let meshes = [
-            MeshModel::new(scenario, &geometry, 0, [inertia[1], inertia[2]])?,
-            MeshModel::new(scenario, &geometry, 1, [inertia[3], inertia[4]])?,
+            mesh(0, stiffness1, [inertia[1], inertia[2]]),
+            mesh(1, stiffness2, [inertia[3], inertia[4]]),
         ];
         let reflected_inertia = inertia[0]
             + inertia[1]
             + (inertia[2] + inertia[3]) / (i1 * i1)
             + (inertia[4] + inertia[5]) / (i1 * i2).powi(2);
-        let (drive, speed_rev_s) = match scenario.drive {
-            DriveSpec::SpeedServo {
-                speed_rev_s,
-                gain_kp,
-                gain_ki,
+        let speed_rev_s = drive_law.speed_hz();
+        let drive = match drive_law {
+            DriveLaw::SpeedServo {
+                gain_kp, gain_ki, ..
             } => {
                 let kp = gain_kp.unwrap_or(reflected_inertia * SERVO_BANDWIDTH);
                 let ki = gain_ki.unwrap_or(kp * SERVO_BANDWIDTH / 4.0);
-                (Drive::SpeedServo { kp, ki }, speed_rev_s)
+                Drive::SpeedServo { kp, ki }
             }
-            DriveSpec::Torque { torque_nm } => (Drive::Torque { torque: torque_nm }, 0.0),
-            DriveSpec::PrescribedMotion { speed_rev_s } => (Drive::PrescribedMotion, speed_rev_s),
+            DriveLaw::Torque { torque } => Drive::Torque { torque },
+            DriveLaw::PrescribedMotion { .. } => Drive::PrescribedMotion,
         };
         let omega_ref = TAU * speed_rev_s;
-        let t_end = scenario.run.t_end_s;
-        let load = match scenario.load.torque {
-            LoadTorqueSpec::Constant { torque_nm } => Load::Constant { torque: torque_nm },
-            LoadTorqueSpec::Linear { mean_nm } => {
-                let theta_end = omega_ref * t_end;
-                if theta_end.abs() < f64::MIN_POSITIVE {
-                    return Err(scenario.locate(ScenarioError::Design {
-                        key: "load.torque".into(),
-                        message: "a linear load needs a non-zero input speed (it is defined over the input angle of the run)".into(),
-                    }));
-                }
-                Load::Linear {
-                    mean: mean_nm,
-                    theta_end,
-                }
-            }
-            LoadTorqueSpec::Sine {
-                mean_nm,
-                amplitude_nm,
-                frequency_cycles_per_rad,
-                phase_deg,
-            } => Load::Sine {
-                mean: mean_nm,
-                amplitude: amplitude_nm,
-                frequency: frequency_cycles_per_rad,
-                phase: phase_deg.to_radians(),
-            },
-            LoadTorqueSpec::External {} => Load::External,
-        };
         let teeth = [
             p1.pinion.teeth,
             p1.wheel.teeth,
             p2.pinion.teeth,
             p2.wheel.teeth,
         ];
-        Ok(Self {
+        Self {
             inertia,
             mass,
             base_radius,
             ratios: [i1, i2, i1 * i2],
-            shafts: shafts.try_into().expect("three shafts"),
+            shafts,
             bearings,
             meshes,
             drive,
             omega_ref,
             load,
-            t_end,
-            settle: scenario.run.settle_s,
-            output_rate: scenario.run.output_rate_hz,
+            t_end: run.t_end,
+            settle: run.settle,
+            output_rate: run.output_rate,
             reflected_inertia,
             characteristic_frequencies_hz: CharacteristicFrequencies::new(speed_rev_s, teeth),
             geometry,
-        })
+        }
     }
 }

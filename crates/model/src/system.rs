@@ -1,4 +1,4 @@
-//! The equations of motion (MODEL.md section 7) in precision-keeping
+//! The equations of motion (docs/model.md, "The dynamic model") in precision-keeping
 //! coordinates.
 //!
 //! The state holds the motor angle `theta0` absolutely and every other body

@@ -84,7 +84,7 @@ fn reversing_the_load_crosses_the_backlash() {
 
 #[test]
 fn per_pair_and_weighted_agree_when_all_slots_carry_the_same_error() {
-    // MODEL.md: the two formulations are identical when all slots carry the
+    // The two formulations (docs/model.md, "The dynamic model") are identical when all slots carry the
     // same error; with the errors off they must give the same static point.
     let per_pair = params("paper-baseline", &[IDEAL]);
     let weighted = params("paper-baseline", &[IDEAL, &["mesh.contact=weighted"]]);

@@ -13,11 +13,11 @@ use toml::de::DeTable;
 use toml::{Table, Value};
 
 use crate::ScenarioError;
-use crate::schema::{KEYS, Key, doc_for};
 use crate::keypath::{Written, keys, value_at, written};
 use crate::merge::resolve_chain;
 use crate::presets::find_preset;
 use crate::provenance::Layer;
+use crate::schema::{KEYS, Key, doc_for};
 
 /// Column the comments after `key = value` start at.
 const COMMENT_COLUMN: usize = 32;

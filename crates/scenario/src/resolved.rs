@@ -204,12 +204,11 @@ impl Scenario {
             self.pair_stiffness(&geometry, 0)?.mesh,
             self.pair_stiffness(&geometry, 1)?.mesh,
         ];
-        let errors_shown = [&self.gear1, &self.gear2, &self.gear3, &self.gear4].map(|g| {
-            ErrorsShown {
+        let errors_shown =
+            [&self.gear1, &self.gear2, &self.gear3, &self.gear4].map(|g| ErrorsShown {
                 profile: g.enable_profile_error,
                 index: g.enable_index_error,
-            }
-        });
+            });
         let shaft = |key: &str, spec: &ShaftSpec| -> Result<ResolvedShaft, ScenarioError> {
             let material = self.material(&spec.material, &format!("{key}.material"))?;
             Ok(ResolvedShaft {

@@ -127,7 +127,7 @@ pub(crate) fn suffix_unit(key: &str) -> Option<&'static str> {
 
 impl Key {
     /// A value whose unit its name carries.
-    const fn key(path: &'static str, meaning: &'static str) -> Self {
+    const fn value(path: &'static str, meaning: &'static str) -> Self {
         Self {
             path,
             kinds: &[],
@@ -143,7 +143,7 @@ impl Key {
     const fn plain(path: &'static str, unit: &'static str, meaning: &'static str) -> Self {
         Self {
             unit: Some(unit),
-            ..Self::key(path, meaning)
+            ..Self::value(path, meaning)
         }
     }
 
@@ -151,7 +151,7 @@ impl Key {
     const fn table(path: &'static str, meaning: &'static str) -> Self {
         Self {
             table: true,
-            ..Self::key(path, meaning)
+            ..Self::value(path, meaning)
         }
     }
 
@@ -347,26 +347,26 @@ pub const KEYS: &[Key] = &[
         "choice",
         "solid_disc (optionally bored) | rim_web (rim, thinner web, hub) | explicit (measured or CAD mass properties)",
     ),
-    Key::key(
+    Key::value(
         "gear*.body.rim_inner_diameter_mm",
         "inner diameter of the rim",
     )
     .of(&["rim_web"])
     .within(POSITIVE),
-    Key::key("gear*.body.hub_diameter_mm", "outer diameter of the hub")
+    Key::value("gear*.body.hub_diameter_mm", "outer diameter of the hub")
         .of(&["rim_web"])
         .within(POSITIVE),
-    Key::key("gear*.body.web_width_mm", "axial width of the web")
+    Key::value("gear*.body.web_width_mm", "axial width of the web")
         .of(&["rim_web"])
         .within(POSITIVE),
-    Key::key("gear*.body.bore_diameter_mm", "bore diameter")
+    Key::value("gear*.body.bore_diameter_mm", "bore diameter")
         .of(SOLID_OR_RIM)
         .optional("0, no bore")
         .within(NON_NEGATIVE),
-    Key::key("gear*.body.mass_kg", "mass")
+    Key::value("gear*.body.mass_kg", "mass")
         .of(&["explicit"])
         .within(POSITIVE),
-    Key::key("gear*.body.inertia_kg_m2", "polar moment of inertia")
+    Key::value("gear*.body.inertia_kg_m2", "polar moment of inertia")
         .of(&["explicit"])
         .within(POSITIVE),
     Key::table(
@@ -399,13 +399,13 @@ pub const KEYS: &[Key] = &[
     )
     .of(ISO1328)
     .optional("false: out of scope is an error"),
-    Key::key(
+    Key::value(
         "gear*.errors.profile_slope_um",
         "profile slope deviation fHa",
     )
     .of(EXPLICIT)
     .within(Range::Closed(-MAX_ERROR_UM, MAX_ERROR_UM)),
-    Key::key(
+    Key::value(
         "gear*.errors.profile_form_um",
         "profile form deviation ffa, peak to peak",
     )
@@ -418,19 +418,19 @@ pub const KEYS: &[Key] = &[
     )
     .optional("1 (iso1328 tables only; explicit ones give it)")
     .within(Range::Closed(0.0, 100.0)),
-    Key::key(
+    Key::value(
         "gear*.errors.index_amplitudes_um",
         "index error harmonics A_1, A_2, ..., at most 64 (the range is each one's)",
     )
     .of(EXPLICIT)
     .within(ERROR_AMPLITUDE),
-    Key::key(
+    Key::value(
         "gear*.errors.profile_phase_deg",
         "phase of the profile form sine",
     )
     .optional("drawn from error_seed")
     .within(Range::Finite),
-    Key::key(
+    Key::value(
         "gear*.errors.index_phases_deg",
         "phases of the index harmonics, one per harmonic (iso1328: one)",
     )
@@ -438,19 +438,19 @@ pub const KEYS: &[Key] = &[
     .within(Range::Finite),
     Key::table("pair1", "Pair 1: gears 1 and 2."),
     Key::table("pair2", "Pair 2: gears 3 and 4."),
-    Key::key("pair*.module_mm", "module m").within(Range::AboveTo(0.0, 100.0)),
-    Key::key("pair*.pressure_angle_deg", "standard pressure angle")
+    Key::value("pair*.module_mm", "module m").within(Range::AboveTo(0.0, 100.0)),
+    Key::value("pair*.pressure_angle_deg", "standard pressure angle")
         .within(Range::Closed(10.0, 35.0)),
-    Key::key("pair*.face_width_mm", "face width b").within(Range::AboveTo(0.0, 2000.0)),
-    Key::key(
+    Key::value("pair*.face_width_mm", "face width b").within(Range::AboveTo(0.0, 2000.0)),
+    Key::value(
         "pair*.normal_backlash_um",
         "normal backlash, the full free play along the line of action",
     )
     .within(ERROR_AMPLITUDE),
-    Key::key("pair*.centre_distance_mm", "operating centre distance")
+    Key::value("pair*.centre_distance_mm", "operating centre distance")
         .optional("the one the profile shifts imply")
         .within(POSITIVE),
-    Key::key(
+    Key::value(
         "pair*.initial_mesh_phase_um",
         "initial mesh phase u0, as travel along the line of action",
     )
@@ -469,15 +469,15 @@ pub const KEYS: &[Key] = &[
         "materials.*",
         "One material; gears and shafts name it in their `material` key.",
     ),
-    Key::key("materials.*.youngs_modulus_gpa", "Young's modulus E").within(POSITIVE),
+    Key::value("materials.*.youngs_modulus_gpa", "Young's modulus E").within(POSITIVE),
     Key::plain(
         "materials.*.poisson_ratio",
         "dimensionless",
         "Poisson's ratio nu",
     )
     .within(Range::HalfOpen(0.0, 0.5)),
-    Key::key("materials.*.density_kg_m3", "density").within(POSITIVE),
-    Key::key("materials.*.shear_modulus_gpa", "shear modulus")
+    Key::value("materials.*.density_kg_m3", "density").within(POSITIVE),
+    Key::value("materials.*.shear_modulus_gpa", "shear modulus")
         .optional("the isotropic E / (2 (1 + nu))")
         .within(POSITIVE),
     Key::table("mesh", "Mesh model choices, shared by both pairs."),
@@ -509,13 +509,13 @@ pub const KEYS: &[Key] = &[
     )
     .within(Range::Closed(0.0, 0.25)),
     Key::table("motor", "The motor rotor."),
-    Key::key("motor.inertia_kg_m2", "rotor inertia J0").within(POSITIVE),
+    Key::value("motor.inertia_kg_m2", "rotor inertia J0").within(POSITIVE),
     Key::table("shafts", "The three shafts: solid, round, in torsion."),
     Key::table("shafts.input", "Input shaft: motor to gear 1."),
     Key::table("shafts.mid", "Mid shaft: gear 2 to gear 3."),
     Key::table("shafts.output", "Output shaft: gear 4 to the load."),
-    Key::key("shafts.*.diameter_mm", "diameter").within(POSITIVE),
-    Key::key("shafts.*.length_mm", "free length in torsion").within(POSITIVE),
+    Key::value("shafts.*.diameter_mm", "diameter").within(POSITIVE),
+    Key::value("shafts.*.length_mm", "free length in torsion").within(POSITIVE),
     Key::plain(
         "shafts.*.material",
         "name",
@@ -526,7 +526,7 @@ pub const KEYS: &[Key] = &[
         "bearings",
         "Bearing supports of the four gears, both directions.",
     ),
-    Key::key("bearings.stiffness_n_per_m", "radial stiffness").within(POSITIVE),
+    Key::value("bearings.stiffness_n_per_m", "radial stiffness").within(POSITIVE),
     Key::plain("bearings.damping_ratio", "dimensionless", "damping ratio").within(RATIO),
     Key::table("drive", "How the motor is driven."),
     Key::plain(
@@ -534,7 +534,7 @@ pub const KEYS: &[Key] = &[
         "choice",
         "speed_servo (PI control of the motor speed) | torque (a given motor torque) | prescribed_motion (the motor angle follows the speed exactly)",
     ),
-    Key::key(
+    Key::value(
         "drive.speed_rev_s",
         "speed (the servo's reference), input revolutions per second",
     )
@@ -548,44 +548,44 @@ pub const KEYS: &[Key] = &[
         .of(&["speed_servo"])
         .optional("Kp w_c / 4")
         .within(NON_NEGATIVE),
-    Key::key("drive.torque_nm", "motor torque")
+    Key::value("drive.torque_nm", "motor torque")
         .of(&["torque"])
         .within(Range::Finite),
     Key::table("load", "The load (the solar wing)."),
-    Key::key("load.inertia_kg_m2", "load inertia J5").within(POSITIVE),
+    Key::value("load.inertia_kg_m2", "load inertia J5").within(POSITIVE),
     Key::table("load.torque", "The load's resisting torque M5."),
     Key::plain(
         "load.torque.kind",
         "choice",
         "constant (M5 = F_d) | linear (M5 = 2 F_d theta0 / theta0_end: rises linearly, mean F_d over the run) | sine (M5 = F_d + A sin(2 pi f theta0 + phi)) | external (supplied by a co-simulation host)",
     ),
-    Key::key("load.torque.torque_nm", "the torque F_d")
+    Key::value("load.torque.torque_nm", "the torque F_d")
         .of(&["constant"])
         .within(Range::Finite),
-    Key::key("load.torque.mean_nm", "the mean torque F_d")
+    Key::value("load.torque.mean_nm", "the mean torque F_d")
         .of(&["linear", "sine"])
         .within(Range::Finite),
-    Key::key("load.torque.amplitude_nm", "the amplitude A")
+    Key::value("load.torque.amplitude_nm", "the amplitude A")
         .of(SINE)
         .within(Range::Finite),
-    Key::key(
+    Key::value(
         "load.torque.frequency_cycles_per_rad",
         "f, cycles per radian of input angle (1/(2 pi): once per input revolution)",
     )
     .of(SINE)
     .within(NON_NEGATIVE),
-    Key::key("load.torque.phase_deg", "the phase phi")
+    Key::value("load.torque.phase_deg", "the phase phi")
         .of(SINE)
         .optional("0")
         .within(Range::Finite),
     Key::table("run", "Run length and output."),
-    Key::key("run.t_end_s", "simulated time").within(Range::AboveTo(0.0, MAX_RUN_S)),
-    Key::key(
+    Key::value("run.t_end_s", "simulated time").within(Range::AboveTo(0.0, MAX_RUN_S)),
+    Key::value(
         "run.settle_s",
         "start-up time excluded from the metrics; less than run.t_end_s",
     )
     .within(NON_NEGATIVE),
-    Key::key(
+    Key::value(
         "run.output_rate_hz",
         "output samples per second of simulated time; at most 1e8 samples in all (run.t_end_s x run.output_rate_hz)",
     )

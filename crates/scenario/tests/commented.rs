@@ -59,11 +59,9 @@ fn optional_keys_are_commented_out_with_their_default() {
     assert!(text.contains("# gain_kp = ..."), "{text}");
     assert!(text.contains("absent: J_red w_c"), "{text}");
     assert!(text.contains("# centre_distance_mm = ..."));
-    assert!(
-        text.contains(
-            "# bore_diameter_mm = ...        # [mm] bore diameter; allowed >= 0 mm; absent: 0, no bore"
-        )
-    );
+    assert!(text.contains(
+        "# bore_diameter_mm = ...        # [mm] bore diameter; allowed >= 0 mm; absent: 0, no bore"
+    ));
     // A table left out is shown with its keys.
     assert!(
         text.contains("# [materials.NAME]\n# youngs_modulus_gpa = ..."),

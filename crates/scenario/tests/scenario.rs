@@ -159,7 +159,11 @@ fn designs_that_cannot_run_name_the_pair() {
 
 #[test]
 fn set_overrides_apply_last_with_the_same_validation() {
-    let sets = |v: &[&str]| v.iter().map(|s| Edit::parse(s).unwrap()).collect::<Vec<_>>();
+    let sets = |v: &[&str]| {
+        v.iter()
+            .map(|s| Edit::parse(s).unwrap())
+            .collect::<Vec<_>>()
+    };
     let s = Scenario::load(
         "paper-baseline",
         &sets(&["pair1.face_width_mm=4.5", "mesh.stiffness_model=iso6336"]),

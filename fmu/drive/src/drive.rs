@@ -10,7 +10,7 @@ use spurdyn_fmi2::{
     Values, Variable,
 };
 use spurdyn_model::{DriveParams, Inputs, IntegratorKind, Simulation, SimulationState};
-use spurdyn_scenario::{Scenario, preset_text};
+use spurdyn_scenario::{Edit, Scenario, Value, preset_text};
 
 use crate::variables::*;
 
@@ -28,13 +28,13 @@ struct Run {
 }
 
 /// Everything the FMU parameters decide, in scenario terms: the base (preset
-/// name or TOML text), the `KEY=VALUE` assignments over it and the integrator.
+/// name or TOML text), the typed edits over it and the integrator.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Overrides {
     /// `scenario` parameter.
     pub scenario: String,
-    /// Assignments in scenario syntax, applied in order.
-    pub sets: Vec<String>,
+    /// Edits of scenario keys, applied in order.
+    pub edits: Vec<Edit>,
     /// Integrator choice.
     pub integrator: IntegratorChoice,
 }
@@ -77,23 +77,25 @@ fn changed_real(values: &Values, var: RealVar) -> Option<f64> {
     (!at_start(var.value_reference(), Start::Real(value))).then_some(value)
 }
 
-/// Checks an Integer mode parameter against its allowed range.
-fn mode(
-    values: &Values,
-    var: IntegerVar,
-    allowed: std::ops::RangeInclusive<i32>,
-) -> Result<i32, String> {
+/// An Integer mode parameter, checked against its declared `min`/`max`.
+fn mode(values: &Values, var: IntegerVar) -> Result<i32, String> {
     let value = values.get(var);
-    if allowed.contains(&value) {
+    let declared = &TABLE[var.value_reference() as usize];
+    let (low, high) = (declared.min.unwrap_or(0.0), declared.max.unwrap_or(0.0));
+    if (low..=high).contains(&f64::from(value)) {
         Ok(value)
     } else {
         Err(format!(
-            "{} = {value} is out of range: allowed {} to {}",
-            TABLE[var.value_reference() as usize].name,
-            allowed.start(),
-            allowed.end()
+            "{} = {value} is out of range: allowed {low} to {high}",
+            declared.name
         ))
     }
+}
+
+/// `key` set to `value` on behalf of the parameter `var`, which errors name.
+fn edit<T>(var: spurdyn_fmi2::Var<T>, key: &str, value: impl Into<Value>) -> Edit {
+    let name = TABLE[var.value_reference() as usize].name;
+    Edit::new(key, value).by(format!("FMU parameter {name}"))
 }
 
 impl Overrides {
@@ -101,20 +103,18 @@ impl Overrides {
     /// [`crate::variables`]). Validation of the values themselves is the
     /// scenario layer's, which names the scenario key.
     pub fn from_values(values: &Values) -> Result<Self, String> {
-        let mut sets = Vec::new();
-        let drive_mode = mode(values, DRIVE_MODE, 0..=2)?;
-        let load_mode = mode(values, LOAD_MODE, 0..=2)?;
+        let mut edits = Vec::new();
+        let drive_mode = mode(values, DRIVE_MODE)?;
+        let load_mode = mode(values, LOAD_MODE)?;
         // The speed a servo or prescribed motion follows is the omega_ref
         // input; the scenario's nominal speed only names the default.
         if !at_start(DRIVE_MODE.value_reference(), Start::Integer(drive_mode)) {
-            sets.push(
-                match drive_mode {
-                    0 => "drive={kind=\"torque\",torque_nm=0.0}",
-                    1 => "drive={kind=\"speed_servo\",speed_rev_s=1.0}",
-                    _ => "drive={kind=\"prescribed_motion\",speed_rev_s=1.0}",
-                }
-                .to_string(),
-            );
+            let drive = match drive_mode {
+                0 => Value::kind("torque", &[("torque_nm", 0.0.into())]),
+                1 => Value::kind("speed_servo", &[("speed_rev_s", 1.0.into())]),
+                _ => Value::kind("prescribed_motion", &[("speed_rev_s", 1.0.into())]),
+            };
+            edits.push(edit(DRIVE_MODE, "drive", drive));
         }
         let load_parameters = [
             DEFAULT_LOAD_TORQUE,
@@ -128,31 +128,41 @@ impl Overrides {
                 .any(|&v| changed_real(values, v).is_some());
         if load_changed {
             let mean = values.get(DEFAULT_LOAD_TORQUE);
-            sets.push(match load_mode {
-                0 => "load.torque={kind=\"external\"}".to_string(),
-                1 => format!("load.torque={{kind=\"constant\",torque_nm={mean:?}}}"),
-                _ => format!(
-                    "load.torque={{kind=\"sine\",mean_nm={mean:?},amplitude_nm={:?},frequency_cycles_per_rad={:?},phase_deg={:?}}}",
-                    values.get(SINE_AMPLITUDE),
-                    values.get(SINE_FREQUENCY),
-                    values.get(SINE_PHASE).to_degrees()
+            let load = match load_mode {
+                0 => Value::kind("external", &[]),
+                1 => Value::kind("constant", &[("torque_nm", mean.into())]),
+                _ => Value::kind(
+                    "sine",
+                    &[
+                        ("mean_nm", mean.into()),
+                        ("amplitude_nm", values.get(SINE_AMPLITUDE).into()),
+                        (
+                            "frequency_cycles_per_rad",
+                            values.get(SINE_FREQUENCY).into(),
+                        ),
+                        ("phase_deg", values.get(SINE_PHASE).to_degrees().into()),
+                    ],
                 ),
-            });
+            };
+            edits.push(edit(LOAD_MODE, "load.torque", load));
         }
         if let Some(j) = changed_real(values, LOAD_INERTIA) {
-            sets.push(format!("load.inertia_kg_m2={j:?}"));
+            edits.push(edit(LOAD_INERTIA, "load.inertia_kg_m2", j));
         }
-        for (var, pair) in [(BACKLASH1, 1), (BACKLASH2, 2)] {
+        for (var, key) in [
+            (BACKLASH1, "pair1.normal_backlash_um"),
+            (BACKLASH2, "pair2.normal_backlash_um"),
+        ] {
             if let Some(b) = changed_real(values, var) {
-                sets.push(format!("pair{pair}.normal_backlash_um={:?}", b * 1e6));
+                edits.push(edit(var, key, b * UM_PER_M));
             }
         }
         if let Some(zeta) = changed_real(values, MESH_DAMPING_RATIO) {
-            sets.push(format!("mesh.damping_ratio={zeta:?}"));
+            edits.push(edit(MESH_DAMPING_RATIO, "mesh.damping_ratio", zeta));
         }
         let seed = values.get(ERROR_SEED);
         if !at_start(ERROR_SEED.value_reference(), Start::Integer(seed)) {
-            sets.push(format!("error_seed={seed}"));
+            edits.push(edit(ERROR_SEED, "error_seed", i64::from(seed)));
         }
         for (var, key) in [
             (ENABLE_PE, "enable_profile_error"),
@@ -160,16 +170,16 @@ impl Overrides {
         ] {
             let on = values.get(var);
             if !at_start(var.value_reference(), Start::Boolean(on)) {
-                sets.extend((1..=4).map(|g| format!("gear{g}.{key}={on}")));
+                edits.extend((1..=4).map(|g| edit(var, &format!("gear{g}.{key}"), on)));
             }
         }
-        let integrator = match mode(values, INTEGRATOR, 0..=1)? {
+        let integrator = match mode(values, INTEGRATOR)? {
             0 => IntegratorChoice::Fast,
             _ => IntegratorChoice::Reference,
         };
         Ok(Self {
             scenario: values.get(SCENARIO).to_string(),
-            sets,
+            edits,
             integrator,
         })
     }
@@ -183,14 +193,13 @@ impl Overrides {
         } else {
             (preset_text(text).map_err(|e| e.to_string())?, text)
         };
-        Scenario::from_toml(toml, origin, &self.sets).map_err(|e| e.to_string())
+        Scenario::from_toml(toml, origin, &self.edits).map_err(|e| e.to_string())
     }
 
     /// The resolved drive.
     pub fn params(&self) -> Result<Arc<DriveParams>, String> {
-        DriveParams::new(&self.scenario()?)
-            .map(Arc::new)
-            .map_err(|e| e.to_string())
+        let resolved = self.scenario()?.resolve().map_err(|e| e.to_string())?;
+        Ok(Arc::new(DriveParams::new(resolved)))
     }
 }
 
@@ -318,7 +327,12 @@ mod tests {
     use spurdyn_model::params::{Drive, Load};
 
     fn paper() -> DriveParams {
-        DriveParams::new(&Scenario::preset("paper-baseline").unwrap()).unwrap()
+        DriveParams::new(
+            Scenario::preset("paper-baseline")
+                .unwrap()
+                .resolve()
+                .unwrap(),
+        )
     }
 
     #[test]
@@ -350,7 +364,8 @@ mod tests {
         assert_eq!(p.meshes[0].damping_ratio, v.get(MESH_DAMPING_RATIO));
         let scenario = Scenario::preset("paper-baseline").unwrap();
         assert_eq!(i64::from(v.get(ERROR_SEED)), scenario.error_seed as i64);
-        // MODEL.md section 10: sine load A = 0.05 N m, one cycle per input revolution.
+        // The sine load starts as the reference study's first sine case (no preset
+        // holds it): A = 0.05 N m, one cycle per input revolution.
         assert_eq!(v.get(SINE_AMPLITUDE), 0.05);
         assert_eq!(v.get(SINE_FREQUENCY), 1.0 / std::f64::consts::TAU);
         assert_eq!(v.get(SCENARIO), "paper-baseline");
@@ -359,7 +374,7 @@ mod tests {
     #[test]
     fn parameters_at_their_start_values_leave_the_scenario_alone() {
         let o = Overrides::from_values(&Values::new(TABLE)).unwrap();
-        assert!(o.sets.is_empty(), "{:?}", o.sets);
+        assert!(o.edits.is_empty(), "{:?}", o.edits);
         assert_eq!(o.integrator, IntegratorChoice::Fast);
         // A whole scenario text is authoritative for what the host left alone.
         let mut v = Values::new(TABLE);
@@ -415,6 +430,26 @@ mod tests {
         ] {
             assert!(!gear.enable_index_error && gear.enable_profile_error);
         }
+    }
+
+    #[test]
+    fn declared_bounds_are_the_scenario_ranges() {
+        // The XML's max of backlash1 is the key's 1000 um: the scenario
+        // accepts it and refuses the next value up, naming the key.
+        let max = TABLE[BACKLASH1.value_reference() as usize].max.unwrap();
+        assert_eq!(max * UM_PER_M, 1000.0);
+        let mut v = Values::new(TABLE);
+        v.set(BACKLASH1, max);
+        assert!(Overrides::from_values(&v).unwrap().scenario().is_ok());
+        v.set(BACKLASH1, max * (1.0 + 1e-9));
+        let e = Overrides::from_values(&v).unwrap().scenario().unwrap_err();
+        assert!(
+            e.starts_with("FMU parameter backlash1: pair1.normal_backlash_um"),
+            "{e}"
+        );
+        assert!(e.ends_with("allowed 0 to 1000 um"), "{e}");
+        let damping = &TABLE[MESH_DAMPING_RATIO.value_reference() as usize];
+        assert_eq!((damping.min, damping.max), (Some(0.0), Some(1.0)));
     }
 
     #[test]

@@ -3,13 +3,18 @@
 //! modelDescription.xml come.
 //!
 //! Parameters that mirror a scenario key start at the `paper-baseline` value
-//! (a test keeps them equal). A parameter left at its start value leaves the
+//! (a test keeps them equal) and take their `min`/`max` from that key's range
+//! in the scenario's key schema, so the XML and the checks agree. A parameter left at its start value leaves the
 //! scenario's value in place; any other value overrides it. That rule keeps
 //! a full scenario text (`scenario`) authoritative for everything the host does
 //! not change, whether the host sets every start value at instantiation (some
 //! tools do) or only the ones it was given (fmpy).
 
 use spurdyn_fmi2::{BooleanVar, IntegerVar, RealVar, StringVar};
+use spurdyn_scenario::schema::key;
+
+/// Micrometres per metre: backlash keys are in um, the FMU's variables in m.
+pub(crate) const UM_PER_M: f64 = 1e6;
 
 /// The input shaft's nominal speed in the paper drive: 1 rev/s (rad/s).
 pub const NOMINAL_SPEED: f64 = std::f64::consts::TAU;
@@ -31,13 +36,14 @@ spurdyn_fmi2::variables! {
 
     // Parameters (fixed after initialisation).
     /// 0 torque, 1 speed servo, 2 prescribed motion.
-    pub const DRIVE_MODE: IntegerVar = integer("drive_mode").parameter().start(1)
+    pub const DRIVE_MODE: IntegerVar = integer("drive_mode").parameter().start(1).range(0, 2)
         .description("0: motor_torque drives; 1: PI speed servo on omega_ref; 2: input angle follows omega_ref exactly");
     /// 0 input, 1 constant, 2 sine.
-    pub const LOAD_MODE: IntegerVar = integer("load_mode").parameter().start(1)
+    pub const LOAD_MODE: IntegerVar = integer("load_mode").parameter().start(1).range(0, 2)
         .description("0: load_torque input; 1: constant default_load_torque; 2: default_load_torque + sine_amplitude sin(2 pi sine_frequency theta0 + sine_phase)");
     /// Load inertia J5.
     pub const LOAD_INERTIA: RealVar = real("load_inertia").parameter().start(50.0).unit("kg.m2")
+        .bounds(key("load.inertia_kg_m2").range.si_bounds(1.0))
         .description("Load inertia J5 on the output shaft");
     /// F_d.
     pub const DEFAULT_LOAD_TORQUE: RealVar = real("default_load_torque").parameter().start(0.05).unit("N.m")
@@ -47,21 +53,25 @@ spurdyn_fmi2::variables! {
         .description("Amplitude A of the sine load (load_mode 2)");
     /// f in cycles per radian of input angle.
     pub const SINE_FREQUENCY: RealVar = real("sine_frequency").parameter().start(1.0 / std::f64::consts::TAU).unit("1/rad")
+        .bounds(key("load.torque.frequency_cycles_per_rad").range.si_bounds(1.0))
         .description("Sine load cycles per radian of input angle (1/(2 pi): once per input revolution)");
     /// phi_L.
     pub const SINE_PHASE: RealVar = real("sine_phase").parameter().start(0.0).unit("rad").display_unit("deg")
         .description("Phase of the sine load");
     /// Normal backlash of pair 1.
     pub const BACKLASH1: RealVar = real("backlash1").parameter().start(10e-6).unit("m").display_unit("um")
+        .bounds(key("pair*.normal_backlash_um").range.si_bounds(UM_PER_M))
         .description("Normal backlash of pair 1 (gear 1 / gear 2)");
     /// Normal backlash of pair 2.
     pub const BACKLASH2: RealVar = real("backlash2").parameter().start(20e-6).unit("m").display_unit("um")
+        .bounds(key("pair*.normal_backlash_um").range.si_bounds(UM_PER_M))
         .description("Normal backlash of pair 2 (gear 3 / gear 4)");
     /// Mesh damping ratio zeta of both meshes.
     pub const MESH_DAMPING_RATIO: RealVar = real("mesh_damping_ratio").parameter().start(0.07)
+        .bounds(key("mesh.damping_ratio").range.si_bounds(1.0))
         .description("Mesh damping ratio of both pairs");
     /// Seed of the error phases.
-    pub const ERROR_SEED: IntegerVar = integer("error_seed").parameter().start(1)
+    pub const ERROR_SEED: IntegerVar = integer("error_seed").parameter().start(1).range(0, i32::MAX)
         .description("Seed of the random profile and index error phases (same seed, same gear set)");
     /// Profile errors on all gears.
     pub const ENABLE_PE: BooleanVar = boolean("enable_pe").parameter().start(true)
@@ -70,7 +80,7 @@ spurdyn_fmi2::variables! {
     pub const ENABLE_IE: BooleanVar = boolean("enable_ie").parameter().start(true)
         .description("Index errors of all four gears; false turns them off");
     /// 0 fast, 1 reference.
-    pub const INTEGRATOR: IntegerVar = integer("integrator").parameter().start(0)
+    pub const INTEGRATOR: IntegerVar = integer("integrator").parameter().start(0).range(0, 1)
         .description("0: fast (Rosenbrock ROS2, fixed steps; for a torque drive whose pinion rattles prefer 1, see the documentation); 1: reference (adaptive Dormand-Prince 5(4))");
     /// Preset name or scenario TOML text.
     pub const SCENARIO: StringVar = string("scenario").parameter().start("paper-baseline")

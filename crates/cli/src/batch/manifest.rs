@@ -6,6 +6,7 @@
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
+use spurdyn_scenario::Edit;
 
 use crate::run::{DynamicArgs, Integrator, Mode};
 
@@ -40,17 +41,17 @@ pub struct Case {
 }
 
 impl Case {
-    /// The overrides of this case: the batch's own, then `column=value`.
-    pub fn sets(&self, manifest: &Manifest) -> Vec<String> {
-        let mut sets = manifest.sets.clone();
-        sets.extend(
-            manifest
-                .columns
-                .iter()
-                .zip(&self.values)
-                .map(|(k, v)| format!("{k}={v}")),
-        );
-        sets
+    /// The edits of this case: the batch's `--set`s, then `column=value`.
+    /// The manifest keeps them as the user wrote them (its values are the
+    /// rows' text too), so they are parsed here, like `--set`.
+    pub fn edits(&self, manifest: &Manifest) -> Result<Vec<Edit>, String> {
+        let own = manifest
+            .columns
+            .iter()
+            .zip(&self.values)
+            .map(|(k, v)| format!("{k}={v}"));
+        let sets: Vec<String> = manifest.sets.iter().cloned().chain(own).collect();
+        Edit::parse_all(&sets).map_err(|e| e.to_string())
     }
 }
 

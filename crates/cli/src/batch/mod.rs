@@ -39,8 +39,10 @@ pub struct Execution {
 
 /// Runs one case: its outputs under `dir/cases/<id>/` and its row.
 fn run_case(manifest: &Manifest, mode: Mode, case: &Case, dir: &Path) -> Row {
-    let result =
-        run::resolve(&manifest.scenario, &case.sets(manifest), manifest.t_end).and_then(|p| {
+    let result = case
+        .edits(manifest)
+        .and_then(|edits| run::resolve(&manifest.scenario, &edits, manifest.t_end))
+        .and_then(|p| {
             let output = run::execute(&p, mode, &|_| {})?;
             run::write(
                 &dir.join("cases").join(&case.id),
@@ -62,7 +64,10 @@ fn run_case(manifest: &Manifest, mode: Mode, case: &Case, dir: &Path) -> Row {
 fn check_definition(manifest: &Manifest) -> Result<(), String> {
     let mut first_error = None;
     for case in &manifest.cases {
-        match spurdyn_scenario::Scenario::load(&manifest.scenario, &case.sets(manifest)) {
+        let scenario = case.edits(manifest).and_then(|edits| {
+            spurdyn_scenario::Scenario::load(&manifest.scenario, &edits).map_err(|e| e.to_string())
+        });
+        match scenario {
             Ok(_) => return Ok(()),
             Err(e) if first_error.is_none() => first_error = Some(e.to_string()),
             Err(_) => {}

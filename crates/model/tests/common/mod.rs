@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use spurdyn_model::DriveParams;
-use spurdyn_scenario::Scenario;
+use spurdyn_scenario::{Edit, Scenario};
 
 /// Overrides that make the drive ideal: no errors, constant stiffness.
 pub const IDEAL: &[&str] = &[
@@ -24,9 +24,10 @@ pub const NO_BACKLASH: &[&str] = &["pair1.normal_backlash_um=0", "pair2.normal_b
 
 /// Parameters of `preset` with the override lists applied.
 pub fn params(preset: &str, sets: &[&[&str]]) -> Arc<DriveParams> {
-    let sets: Vec<String> = sets
+    let edits: Vec<Edit> = sets
         .iter()
-        .flat_map(|s| s.iter().map(|v| v.to_string()))
+        .flat_map(|s| s.iter().map(|v| Edit::parse(v).unwrap()))
         .collect();
-    Arc::new(DriveParams::new(&Scenario::load(preset, &sets).unwrap()).unwrap())
+    let scenario = Scenario::load(preset, &edits).unwrap();
+    Arc::new(DriveParams::new(scenario.resolve().unwrap()))
 }

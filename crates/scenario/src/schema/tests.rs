@@ -110,8 +110,20 @@ fn leaves(path: &mut Vec<String>, table: &Table, out: &mut Vec<(Vec<String>, Opt
 
 /// Values just outside `range`, integers for an integer key.
 fn outside(range: Range, integer: bool) -> Vec<f64> {
-    let below = |x: f64| if integer { x - 1.0 } else { x - x.abs().max(1.0) * 1e-9 };
-    let above = |x: f64| if integer { x + 1.0 } else { x + x.abs().max(1.0) * 1e-9 };
+    let below = |x: f64| {
+        if integer {
+            x - 1.0
+        } else {
+            x - x.abs().max(1.0) * 1e-9
+        }
+    };
+    let above = |x: f64| {
+        if integer {
+            x + 1.0
+        } else {
+            x + x.abs().max(1.0) * 1e-9
+        }
+    };
     match range {
         Range::Any => vec![],
         Range::Finite => vec![f64::INFINITY, f64::NEG_INFINITY, f64::NAN],
