@@ -9,8 +9,11 @@
 //! - [`modal`]: natural frequencies and mode shapes (diagonal mass, faer);
 //! - [`modes`]: the drive linearised at mean mesh stiffness, and its modes;
 //! - [`metrics`]: LTE peak-to-peak, RMS, spectrum peaks over the analysis window;
-//! - [`signal`]: peak-to-peak, RMS and amplitude spectra of the results.
+//! - [`signal`]: peak-to-peak, RMS and amplitude spectra of the results;
+//! - [`channels`]: the output quantities of a [`Sample`], declared once for the
+//!   CSV, the plots and the FMU outputs.
 
+pub mod channels;
 pub mod integrator;
 pub mod mesh;
 pub mod metrics;
