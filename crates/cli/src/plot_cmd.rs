@@ -1,8 +1,10 @@
 //! `spurdyn plot`: one column of several runs' CSV files overlaid in one
 //! chart: the dynamic against the static TE, a run before and after a change.
 //!
-//! Axis units come from the column name's suffix (`_rad` rad, `_m` m, `_n` N,
-//! `_n_per_m` N/m, `_s` s, `_nm` N m, ...). The LTE (`lte_rad`) is shown in
+//! The columns of `timeseries.csv` are labelled from the channel table
+//! (`spurdyn_model::channels`); other columns by their name, with the unit
+//! that the name's suffix gives (`_rad` rad, `_m` m, `_n` N, `_n_per_m` N/m,
+//! `_s` s, `_nm` N m, ...). The LTE (`lte_rad`) is shown in
 //! arcsec unless `--unit rad` is given, as in the run figures; other angle
 //! columns (shaft angles of many radians) stay in rad unless `--unit arcsec`.
 //! The CSV files are simple numeric tables with a header line, as spurdyn
@@ -11,6 +13,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
+use spurdyn_model::channels;
 
 use crate::figures::AngleUnit;
 use crate::plot::{Curve, Figure, Panel, SIZE, Series, format_of, write_figure};
@@ -44,69 +47,18 @@ pub struct PlotArgs {
     out: PathBuf,
 }
 
-/// Column suffixes and their units, the longer of two overlapping suffixes
-/// first (`_n_per_m` before `_m`, `_rad_s` before `_s`).
-const UNITS: [(&str, &str); 13] = [
-    ("_n_s_per_m", "N s/m"),
-    ("_n_per_m", "N/m"),
-    ("_rad_s", "rad/s"),
-    ("_rad", "rad"),
-    ("_kg_m2", "kg m^2"),
-    ("_nm", "N m"),
-    ("_hz", "Hz"),
-    ("_mm", "mm"),
-    ("_um", "um"),
-    ("_kg", "kg"),
-    ("_m", "m"),
-    ("_n", "N"),
-    ("_s", "s"),
-];
-
 /// Angle columns shown in arcsec unless `--unit rad`: transmission errors,
 /// small angles that specifications give in arcsec.
 const ARCSEC_COLUMNS: [&str; 1] = ["lte_rad"];
 
-/// What the columns of `timeseries.csv` are, by name without the unit
-/// suffix, for axis labels; other columns are labelled with their name.
-const DESCRIPTIONS: [(&str, &str); 18] = [
-    ("t", "time t"),
-    ("theta0", "motor angle theta0"),
-    ("theta5", "load angle theta5"),
-    ("omega0", "motor speed omega0"),
-    ("omega5", "load speed omega5"),
-    ("lte", "LTE theta5 - theta0/i"),
-    ("te1", "TE of pair 1"),
-    ("te2", "TE of pair 2"),
-    ("f1", "mesh force of pair 1"),
-    ("f2", "mesh force of pair 2"),
-    ("k1", "mesh stiffness of pair 1"),
-    ("k2", "mesh stiffness of pair 2"),
-    ("e1", "composite error of pair 1"),
-    ("e2", "composite error of pair 2"),
-    ("contact1", "contact of pair 1 (1 drive, 0 open, -1 back)"),
-    ("contact2", "contact of pair 2 (1 drive, 0 open, -1 back)"),
-    ("m0", "motor torque"),
-    ("m5", "load torque"),
-];
-
-fn describe(stem: &str) -> &str {
-    DESCRIPTIONS
-        .iter()
-        .find(|(name, _)| *name == stem)
-        .map_or(stem, |(_, text)| text)
-}
-
-/// A column's name without its unit suffix, and the unit.
-fn split_unit(column: &str) -> (&str, Option<&'static str>) {
-    UNITS
-        .iter()
-        .find_map(|(suffix, unit)| {
-            column
-                .strip_suffix(suffix)
-                .filter(|stem| !stem.is_empty())
-                .map(|stem| (stem, Some(*unit)))
-        })
-        .unwrap_or((column, None))
+/// What `column` is and its unit: the channel's label and unit for the
+/// columns of `timeseries.csv`, else (other CSV files) the name without its
+/// unit suffix and the suffix's unit.
+fn describe(column: &str) -> (&str, Option<&'static str>) {
+    match channels::by_name(column) {
+        Some(c) => (c.label, c.unit),
+        None => channels::split_unit(column),
+    }
 }
 
 /// How one column is shown: axis label and the factor from file values.
@@ -118,8 +70,8 @@ struct Axis {
 
 /// The axis of `column`; `unit` (from `--unit`) applies to angle columns only.
 fn axis(column: &str, unit: Option<AngleUnit>) -> Result<Axis, String> {
-    let (stem, suffix_unit) = split_unit(column);
-    if suffix_unit != Some("rad") {
+    let (what, column_unit) = describe(column);
+    if column_unit != Some("rad") {
         if let Some(u) = unit {
             return Err(format!(
                 "--unit {}: column {column} is not an angle (its name does not end in _rad)",
@@ -127,10 +79,7 @@ fn axis(column: &str, unit: Option<AngleUnit>) -> Result<Axis, String> {
             ));
         }
         return Ok(Axis {
-            label: suffix_unit.map_or_else(
-                || describe(column).to_string(),
-                |u| format!("{} ({u})", describe(stem)),
-            ),
+            label: column_unit.map_or_else(|| what.to_string(), |u| format!("{what} ({u})")),
             factor: 1.0,
         });
     }
@@ -140,7 +89,7 @@ fn axis(column: &str, unit: Option<AngleUnit>) -> Result<Axis, String> {
         AngleUnit::Rad
     });
     Ok(Axis {
-        label: format!("{} ({})", describe(stem), angle.symbol()),
+        label: format!("{what} ({})", angle.symbol()),
         factor: angle.per_rad(),
     })
 }
@@ -289,7 +238,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn units_come_from_the_suffix() {
+    fn units_come_from_the_channel_table_or_the_suffix() {
         let label = |c: &str| axis(c, None).unwrap().label;
         assert_eq!(label("t_s"), "time t (s)");
         assert_eq!(label("te1_m"), "TE of pair 1 (m)");
@@ -305,6 +254,7 @@ mod tests {
         // Columns of other files: the name without the suffix, and the unit.
         assert_eq!(label("damping_n_s_per_m"), "damping (N s/m)");
         assert_eq!(label("mesh_position_m"), "mesh_position (m)");
+        assert_eq!(label("lte_pp_arcsec"), "lte_pp (arcsec)");
         assert_eq!(label("slot0"), "slot0");
     }
 

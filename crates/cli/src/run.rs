@@ -9,6 +9,7 @@ use std::time::Instant;
 
 use clap::{Args, ValueEnum};
 use serde::Serialize;
+use spurdyn_model::channels::{self, Value};
 use spurdyn_model::integrator::Stats;
 use spurdyn_model::metrics::{Metrics, metrics};
 use spurdyn_model::simulation::sample_of;
@@ -181,36 +182,24 @@ struct Counters {
     ns_per_rhs_eval: f64,
 }
 
-/// The columns of `timeseries.csv`.
-pub const COLUMNS: &str = "t_s,theta0_rad,theta5_rad,omega0_rad_s,omega5_rad_s,lte_rad,te1_m,te2_m,f1_n,f2_n,k1_n_per_m,k2_n_per_m,e1_m,e2_m,contact1,contact2,m0_nm,m5_nm";
-
+/// Writes `timeseries.csv`: the columns of the channel table, each value
+/// printed with `{}` (shortest round-trip text for reals, `1`/`0`/`-1` for
+/// the contact states).
 fn write_timeseries(path: &Path, samples: &[Sample]) -> Result<(), String> {
     let mut out = String::with_capacity(200 * samples.len());
-    out.push_str(COLUMNS);
+    out.push_str(&channels::csv_header());
     out.push('\n');
     for s in samples {
-        let _ = writeln!(
-            out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            s.t_s,
-            s.theta0_rad,
-            s.theta5_rad,
-            s.omega0_rad_s,
-            s.omega5_rad_s,
-            s.lte_rad,
-            s.te1_m,
-            s.te2_m,
-            s.f1_n,
-            s.f2_n,
-            s.k1_n_per_m,
-            s.k2_n_per_m,
-            s.e1_m,
-            s.e2_m,
-            s.contact1,
-            s.contact2,
-            s.m0_nm,
-            s.m5_nm
-        );
+        for (i, c) in channels::csv_columns().enumerate() {
+            if i > 0 {
+                out.push(',');
+            }
+            let _ = match c.value {
+                Value::Real(f) => write!(out, "{}", f(s)),
+                Value::Integer(f) => write!(out, "{}", f(s)),
+            };
+        }
+        out.push('\n');
     }
     std::fs::write(path, out).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
