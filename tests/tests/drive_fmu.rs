@@ -3,9 +3,10 @@
 use std::sync::Arc;
 
 use spurdyn_fmi2::host::{HostInstance, LogBook};
-use spurdyn_fmi2::{CoSimModel, Status};
+use spurdyn_fmi2::{Causality, CoSimModel, Status};
 use spurdyn_fmu_drive::DriveFmu;
 use spurdyn_fmu_drive::variables::*;
+use spurdyn_model::channels::{CHANNELS, Value};
 use spurdyn_model::{DriveParams, Inputs, IntegratorKind, Simulation};
 use spurdyn_scenario::Scenario;
 use spurdyn_tests::{
@@ -15,28 +16,27 @@ use spurdyn_tests::{
 
 const ID: &str = DriveFmu::MODEL_IDENTIFIER;
 
-/// The outputs the comparison reads, as (real references, integer references).
-fn output_refs() -> (Vec<u32>, Vec<u32>) {
-    let reals = [
-        MOTOR_ANGLE,
-        MOTOR_SPEED,
-        LOAD_ANGLE,
-        LOAD_SPEED,
-        LTE,
-        TE1,
-        TE2,
-        MESH_FORCE1,
-        MESH_FORCE2,
-        MESH_STIFFNESS1,
-        MESH_STIFFNESS2,
-    ];
-    (
-        reals.iter().map(|v| v.value_reference()).collect(),
-        [CONTACT1, CONTACT2]
-            .iter()
-            .map(|v| v.value_reference())
-            .collect(),
-    )
+/// The FMU's outputs, as (value reference, how the model crate reads it
+/// from a `Sample`): every FMU channel of the channel table, each found
+/// among the FMU's output variables under its FMU name, and no other.
+fn outputs() -> Vec<(u32, Value)> {
+    let outputs: Vec<_> = CHANNELS
+        .iter()
+        .filter_map(|c| Some((c, c.fmu?)))
+        .map(|(c, fmu)| {
+            let var = TABLE
+                .iter()
+                .find(|v| v.name == fmu.name && v.causality == Causality::Output)
+                .unwrap_or_else(|| panic!("channel {} is no FMU output {}", c.name, fmu.name));
+            (var.value_reference, c.value)
+        })
+        .collect();
+    let declared = TABLE
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .count();
+    assert_eq!(outputs.len(), declared, "outputs without a channel");
+    outputs
 }
 
 /// The load torque the host feeds at step k (a slow sine around the paper's).
@@ -70,7 +70,7 @@ fn the_fmpy_call_sequence_reproduces_the_model_run_bit_for_bit() {
     inputs.load_torque = load_torque(0);
     let mut direct = Simulation::at_equilibrium(params, IntegratorKind::Fast, 0.0, inputs);
 
-    let (reals, integers) = output_refs();
+    let outputs = outputs();
     let h = 1e-3;
     for k in 0..200 {
         let t = k as f64 * h;
@@ -80,25 +80,20 @@ fn the_fmpy_call_sequence_reproduces_the_model_run_bit_for_bit() {
         direct.set_inputs(inputs);
         direct.advance_to(t + h).unwrap();
         let s = direct.sample();
-        let expected = [
-            s.theta0_rad,
-            s.omega0_rad_s,
-            s.theta5_rad,
-            s.omega5_rad_s,
-            s.lte_rad,
-            s.te1_m,
-            s.te2_m,
-            s.f1_n,
-            s.f2_n,
-            s.k1_n_per_m,
-            s.k2_n_per_m,
-        ];
-        let got = fmu_run.get_real(&reals).unwrap();
-        assert_eq!(bits(&got), bits(&expected), "step {k}");
-        assert_eq!(
-            fmu_run.get_integer(&integers).unwrap(),
-            vec![i32::from(s.contact1), i32::from(s.contact2)]
-        );
+        for &(vr, value) in &outputs {
+            match value {
+                Value::Real(read) => assert_eq!(
+                    fmu_run.get_real(&[vr]).unwrap()[0].to_bits(),
+                    read(&s).to_bits(),
+                    "step {k}, value reference {vr}"
+                ),
+                Value::Integer(read) => assert_eq!(
+                    fmu_run.get_integer(&[vr]).unwrap(),
+                    [read(&s)],
+                    "step {k}, value reference {vr}"
+                ),
+            }
+        }
     }
     let [lte, lte_arcsec] = fmu_run
         .get_real(&[LTE.value_reference(), LTE_ARCSEC.value_reference()])
@@ -114,7 +109,10 @@ fn the_fmpy_call_sequence_reproduces_the_model_run_bit_for_bit() {
 fn a_serialized_state_continues_bit_for_bit_in_a_fresh_instance() {
     let fmu = load(ID).unwrap();
     let log = LogBook::new();
-    let (reals, _) = output_refs();
+    let reals: Vec<u32> = outputs()
+        .into_iter()
+        .filter_map(|(vr, value)| matches!(value, Value::Real(_)).then_some(vr))
+        .collect();
     let start = |name: &str| {
         let i = instantiate::<DriveFmu>(fmu.api(), &log, name);
         assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);

@@ -4,11 +4,11 @@
 use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
-use spurdyn_fmi2::units::ARCSEC_PER_RAD;
 use spurdyn_fmi2::{
-    CoSimModel, DefaultExperiment, Experiment, IntegerVar, ModelInfo, RealVar, Start, StepError,
-    Values, Variable,
+    Causality, CoSimModel, DefaultExperiment, Experiment, IntegerVar, ModelInfo, RealVar, Start,
+    StepError, Values, Variable,
 };
+use spurdyn_model::channels::{self, Value};
 use spurdyn_model::{DriveParams, Inputs, IntegratorKind, Simulation, SimulationState};
 use spurdyn_scenario::{Scenario, preset_text};
 
@@ -203,23 +203,20 @@ fn inputs(values: &Values) -> Inputs {
     }
 }
 
-/// Writes the outputs of the run's current point.
+/// Writes the outputs of the run's current point: each output reads its
+/// channel (the declarations in [`crate::variables`] take the names from
+/// the channel table, so every output has one).
 fn write_outputs(simulation: &Simulation, values: &mut Values) {
     let s = simulation.sample();
-    values.set(MOTOR_ANGLE, s.theta0_rad);
-    values.set(MOTOR_SPEED, s.omega0_rad_s);
-    values.set(LOAD_ANGLE, s.theta5_rad);
-    values.set(LOAD_SPEED, s.omega5_rad_s);
-    values.set(LTE, s.lte_rad);
-    values.set(LTE_ARCSEC, s.lte_rad * ARCSEC_PER_RAD);
-    values.set(TE1, s.te1_m);
-    values.set(TE2, s.te2_m);
-    values.set(MESH_FORCE1, s.f1_n);
-    values.set(MESH_FORCE2, s.f2_n);
-    values.set(MESH_STIFFNESS1, s.k1_n_per_m);
-    values.set(MESH_STIFFNESS2, s.k2_n_per_m);
-    values.set(CONTACT1, i32::from(s.contact1));
-    values.set(CONTACT2, i32::from(s.contact2));
+    for var in TABLE.iter().filter(|v| v.causality == Causality::Output) {
+        if let Some(channel) = channels::by_fmu_name(var.name) {
+            let vr = var.value_reference;
+            match channel.value {
+                Value::Real(read) => values.set(RealVar::new(vr), read(&s)),
+                Value::Integer(read) => values.set(IntegerVar::new(vr), read(&s)),
+            }
+        }
+    }
 }
 
 impl CoSimModel for DriveFmu {

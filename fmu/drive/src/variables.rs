@@ -9,7 +9,9 @@
 //! not change, whether the host sets every start value at instantiation (some
 //! tools do) or only the ones it was given (fmpy).
 
+use spurdyn_fmi2::variables::Decl;
 use spurdyn_fmi2::{BooleanVar, IntegerVar, RealVar, StringVar};
+use spurdyn_model::channels::{self, Channel, Value};
 
 /// The input shaft's nominal speed in the paper drive: 1 rev/s (rad/s).
 pub const NOMINAL_SPEED: f64 = std::f64::consts::TAU;
@@ -76,47 +78,64 @@ spurdyn_fmi2::variables! {
     pub const SCENARIO: StringVar = string("scenario").parameter().start("paper-baseline")
         .description("A preset name (paper-baseline, paper-optimized) or a whole scenario in TOML: every model parameter");
 
-    // Outputs at the communication points.
+    // Outputs at the communication points: the FMU outputs of the model's
+    // channel table, with their names, units and descriptions.
     /// theta0.
-    pub const MOTOR_ANGLE: RealVar = real("motor_angle").output().unit("rad")
-        .description("Motor (input shaft) angle theta0");
+    pub const MOTOR_ANGLE: RealVar = real_output(channels::THETA0);
     /// theta0'.
-    pub const MOTOR_SPEED: RealVar = real("motor_speed").output().unit("rad/s")
-        .description("Motor speed");
+    pub const MOTOR_SPEED: RealVar = real_output(channels::OMEGA0);
     /// theta5.
-    pub const LOAD_ANGLE: RealVar = real("load_angle").output().unit("rad")
-        .description("Load angle theta5");
+    pub const LOAD_ANGLE: RealVar = real_output(channels::THETA5);
     /// theta5'.
-    pub const LOAD_SPEED: RealVar = real("load_speed").output().unit("rad/s")
-        .description("Load speed");
+    pub const LOAD_SPEED: RealVar = real_output(channels::OMEGA5);
     /// LTE in rad.
-    pub const LTE: RealVar = real("lte").output().unit("rad").display_unit("arcsec")
-        .description("Load transmission error theta5 - theta0 / 100");
+    pub const LTE: RealVar = real_output(channels::LTE);
     /// LTE in arcsec.
-    pub const LTE_ARCSEC: RealVar = real("lte_arcsec").output().unit("arcsec")
-        .description("Load transmission error in arc seconds");
+    pub const LTE_ARCSEC: RealVar = real_output(channels::LTE_ARCSEC);
     /// TE of pair 1 along its line of action.
-    pub const TE1: RealVar = real("te1").output().unit("m").display_unit("um")
-        .description("Transmission error of pair 1, rb1 theta1 - rb2 theta2");
+    pub const TE1: RealVar = real_output(channels::TE1);
     /// TE of pair 2.
-    pub const TE2: RealVar = real("te2").output().unit("m").display_unit("um")
-        .description("Transmission error of pair 2, rb3 theta3 - rb4 theta4");
+    pub const TE2: RealVar = real_output(channels::TE2);
     /// F1.
-    pub const MESH_FORCE1: RealVar = real("mesh_force1").output().unit("N")
-        .description("Mesh force of pair 1 along the line of action (> 0 drive flank)");
+    pub const MESH_FORCE1: RealVar = real_output(channels::F1);
     /// F2.
-    pub const MESH_FORCE2: RealVar = real("mesh_force2").output().unit("N")
-        .description("Mesh force of pair 2");
+    pub const MESH_FORCE2: RealVar = real_output(channels::F2);
     /// k1(u).
-    pub const MESH_STIFFNESS1: RealVar = real("mesh_stiffness1").output().unit("N/m")
-        .description("Mesh stiffness of pair 1 at its current position");
+    pub const MESH_STIFFNESS1: RealVar = real_output(channels::K1);
     /// k2(u).
-    pub const MESH_STIFFNESS2: RealVar = real("mesh_stiffness2").output().unit("N/m")
-        .description("Mesh stiffness of pair 2");
+    pub const MESH_STIFFNESS2: RealVar = real_output(channels::K2);
     /// Contact state of pair 1.
-    pub const CONTACT1: IntegerVar = integer("contact1").output()
-        .description("Contact of pair 1: 1 drive flank, 0 separated, -1 back flank");
+    pub const CONTACT1: IntegerVar = integer_output(channels::CONTACT1);
     /// Contact state of pair 2.
-    pub const CONTACT2: IntegerVar = integer("contact2").output()
-        .description("Contact of pair 2: 1 drive flank, 0 separated, -1 back flank");
+    pub const CONTACT2: IntegerVar = integer_output(channels::CONTACT2);
+}
+
+/// The declaration of `channel` as a Real output (a compile error unless the
+/// channel is a Real FMU output).
+const fn real_output(channel: Channel) -> Decl<f64> {
+    let (Value::Real(_), Some(fmu)) = (channel.value, channel.fmu) else {
+        panic!("not a Real FMU output channel");
+    };
+    let decl = spurdyn_fmi2::variables::real(fmu.name)
+        .output()
+        .description(fmu.description);
+    let decl = match fmu.unit {
+        Some(unit) => decl.unit(unit),
+        None => decl,
+    };
+    match fmu.display_unit {
+        Some(display_unit) => decl.display_unit(display_unit),
+        None => decl,
+    }
+}
+
+/// The declaration of `channel` as an Integer output (a compile error unless
+/// the channel is an Integer FMU output; Integers have no unit).
+const fn integer_output(channel: Channel) -> Decl<i32> {
+    let (Value::Integer(_), Some(fmu)) = (channel.value, channel.fmu) else {
+        panic!("not an Integer FMU output channel");
+    };
+    spurdyn_fmi2::variables::integer(fmu.name)
+        .output()
+        .description(fmu.description)
 }
