@@ -121,8 +121,11 @@ const fn electrical(kg: i32, m: i32, s: i32, a: i32) -> BaseUnit {
 
 /// Degrees per radian (180/π).
 pub const DEG_PER_RAD: f64 = 57.29577951308232;
-/// Arc seconds per radian (648000/π).
-pub const ARCSEC_PER_RAD: f64 = 206264.80624709636;
+/// Arc seconds per radian (648000/π), the factor of the `arcsec` display unit.
+/// The layer depends on none of the project's crates, so it keeps its own
+/// copy for its unit table only; models convert with their own constant (the
+/// drive FMU's test pins the two to the same bits).
+const ARCSEC_PER_RAD: f64 = 206264.80624709636;
 /// Revolutions per minute per rad/s (30/π).
 pub const RPM_PER_RAD_PER_S: f64 = 9.549296585513721;
 
