@@ -130,7 +130,7 @@ pub fn execute(p: &Arc<DriveParams>, mode: Mode, progress: &dyn Fn(f64)) -> Resu
         }
         Mode::Static => {
             if p.omega_ref == 0.0 {
-                return Err("static TE sweeps the input angle at the nominal speed: drive.speed_rev_s must be non-zero (a torque drive has none)".into());
+                return Err("static TE sweeps the input angle at the nominal speed: drive.speed_rev_s must be non-zero".into());
             }
             let inputs = Inputs {
                 motor_torque: 0.0,

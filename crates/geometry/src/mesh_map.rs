@@ -101,6 +101,18 @@ impl MeshMap {
         }
     }
 
+    /// Where each gear's teeth are against its angle: tooth `n` of the pinion
+    /// is in mesh near pinion angle `2 pi n / z_p - offset[0]`, tooth `n` of the
+    /// wheel near wheel angle `2 pi n / z_w - offset[1]` (within the few
+    /// teeth the contact spans). A law that should keep its phase to a gear's
+    /// index error whatever `u0` and `n0` are adds the gear's offset.
+    pub fn tooth_angle_offsets(&self) -> [f64; 2] {
+        [
+            TAU * self.phase_cycles / f64::from(self.teeth_pinion),
+            TAU * (self.phase_cycles + f64::from(self.wheel_offset)) / f64::from(self.teeth_wheel),
+        ]
+    }
+
     /// Mesh position at pinion angle `theta` (rad, positive in the direction of
     /// power flow; any sign, any magnitude).
     pub fn position(&self, theta: f64) -> MeshPosition {

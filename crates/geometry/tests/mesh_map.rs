@@ -166,3 +166,30 @@ fn initial_phase_shifts_the_cycle() {
     assert_eq!(pos.cycle, 0);
     assert!((pos.fraction - 0.25).abs() < 1e-15);
 }
+
+/// The slot-0 tooth sits within one pitch of where the offsets put it, for
+/// any initial phase and wheel offset: `2 pi n / z - offset` is the gear's
+/// angle less at most the pitch the floor and the slot take.
+#[test]
+fn tooth_angle_offsets_place_the_teeth_in_mesh() {
+    for (pair, u0, n0) in [
+        (pair1(), 0.0, 0),
+        (pair1(), 2.3e-4, 7),
+        (pair2(), -1.1e-3, 301),
+    ] {
+        let map = MeshMap::new(&pair, u0, n0);
+        let [c_p, c_w] = map.tooth_angle_offsets();
+        let (z_p, z_w) = (f64::from(pair.pinion.teeth), f64::from(pair.wheel.teeth));
+        for k in 0..500 {
+            let theta = 0.0137 * f64::from(k) - 2.0;
+            let slot = map.slots(map.position(theta))[0];
+            let behind = |tooth: u32, z: f64, angle: f64, offset: f64| {
+                (angle + offset - TAU * f64::from(tooth) / z).rem_euclid(TAU)
+            };
+            let pinion = behind(slot.pinion_tooth, z_p, theta, c_p);
+            let wheel = behind(slot.wheel_tooth, z_w, theta * z_p / z_w, c_w);
+            assert!(pinion < TAU / z_p + 1e-12, "pinion {pinion} at {theta}");
+            assert!(wheel < TAU / z_w + 1e-12, "wheel {wheel} at {theta}");
+        }
+    }
+}

@@ -11,6 +11,7 @@ use std::f64::consts::{PI, TAU};
 use serde::Serialize;
 use spurdyn_scenario::DriveGeometry;
 pub use spurdyn_scenario::resolved::Load;
+pub use spurdyn_scenario::resolved::Shaping;
 use spurdyn_scenario::resolved::{DriveLaw, ResolvedDrive};
 use spurdyn_stiffness::MeshStiffness;
 
@@ -142,6 +143,10 @@ pub struct DriveParams {
     pub meshes: [MeshModel; 2],
     /// Motor torque law.
     pub drive: Drive,
+    /// Motor torque added to the servo's or the torque drive's, a function of
+    /// the input angle (empty: none).
+    #[serde(skip_serializing_if = "Shaping::is_empty")]
+    pub shaping: Shaping,
     /// Speed reference (rad/s of the input); also the initial speed.
     #[serde(rename = "omega_ref_rad_s")]
     pub omega_ref: f64,
@@ -183,6 +188,7 @@ impl DriveParams {
             mesh_damping_ratio,
             contact,
             drive: drive_law,
+            shaping,
             load,
             run,
         } = resolved;
@@ -250,7 +256,7 @@ impl DriveParams {
                 let ki = gain_ki.unwrap_or(kp * SERVO_BANDWIDTH / 4.0);
                 Drive::SpeedServo { kp, ki }
             }
-            DriveLaw::Torque { torque } => Drive::Torque { torque },
+            DriveLaw::Torque { torque, .. } => Drive::Torque { torque },
             DriveLaw::PrescribedMotion { .. } => Drive::PrescribedMotion,
         };
         let omega_ref = TAU * speed_rev_s;
@@ -269,6 +275,7 @@ impl DriveParams {
             bearings,
             meshes,
             drive,
+            shaping,
             omega_ref,
             load,
             t_end: run.t_end,

@@ -152,10 +152,22 @@ impl DriveParams {
         let (f1, f2) = (meshes[0].force, meshes[1].force);
 
         let m5 = self.load.torque(y[0], inputs.load_torque);
+        // The shaping torque adds to the torque drive's and the servo's; an
+        // empty one is skipped rather than added as 0 (a -0 torque stays -0).
+        let shaped = |m0: f64| {
+            if self.shaping.is_empty() {
+                m0
+            } else {
+                m0 + self.shaping.torque(y[0])
+            }
+        };
         let (m0, theta0_rate, theta0_acc) = match self.drive {
-            Drive::Torque { .. } => (inputs.motor_torque, v[0], (inputs.motor_torque - t1) / j[0]),
+            Drive::Torque { .. } => {
+                let m0 = shaped(inputs.motor_torque);
+                (m0, v[0], (m0 - t1) / j[0])
+            }
             Drive::SpeedServo { kp, ki } => {
-                let m0 = kp * (inputs.omega_ref - v[0]) + ki * y[SERVO];
+                let m0 = shaped(kp * (inputs.omega_ref - v[0]) + ki * y[SERVO]);
                 (m0, v[0], (m0 - t1) / j[0])
             }
             // The motor follows the reference exactly; its torque is the reaction.
@@ -282,6 +294,9 @@ impl DriveParams {
             torque[2][c] += rb[1] * force[0][c];
             torque[3][c] -= rb[2] * force[1][c];
             torque[4][c] += rb[3] * force[1][c];
+        }
+        if !self.shaping.is_empty() {
+            torque[0][0] += self.shaping.slope(y[0]);
         }
         match self.drive {
             Drive::Torque { .. } => {}

@@ -186,6 +186,22 @@ pub struct PairSpec {
     pub initial_mesh_phase_um: f64,
     /// Initial wheel tooth offset n0.
     pub wheel_tooth_offset: u32,
+    /// ISO 1328-1 grade of both gears: replaces their `errors` by the
+    /// tolerances of this grade.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grade: Option<u8>,
+    /// Edition of `grade`.
+    #[serde(default = "default_edition")]
+    pub grade_edition: Edition,
+    /// Compute `grade`'s tolerances outside the standard's scope.
+    #[serde(default)]
+    pub grade_extrapolate: bool,
+    /// Factor on both gears' profile error amplitudes (slope and form).
+    #[serde(default = "one")]
+    pub profile_error_scale: f64,
+    /// Factor on both gears' index error amplitudes.
+    #[serde(default = "one")]
+    pub index_error_scale: f64,
 }
 
 /// A material (`[materials.NAME]`).
@@ -278,17 +294,96 @@ pub enum DriveSpec {
         /// Integral gain (N m/rad); absent: Kp w_c / 4.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         gain_ki: Option<f64>,
+        /// A torque added to the servo's (feedforward shaping).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        shaping: Option<ShapingSpec>,
     },
     /// A given motor torque.
     Torque {
-        /// Motor torque (N m).
-        torque_nm: f64,
+        /// Mean motor torque (N m); absent: the torque that holds
+        /// `speed_rev_s` against the load's mean.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        torque_nm: Option<f64>,
+        /// Speed the run starts at in steady state (input revolutions per
+        /// second); 0 starts at rest.
+        #[serde(default)]
+        speed_rev_s: f64,
+        /// A torque added to the mean (input-torque shaping).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        shaping: Option<ShapingSpec>,
     },
     /// The motor angle follows the speed exactly.
     PrescribedMotion {
         /// Speed (input revolutions per second).
         speed_rev_s: f64,
     },
+}
+
+/// A motor torque added to the drive's: a sine or a sum of harmonics of the
+/// input angle (`kind`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ShapingSpec {
+    /// A sin(2 pi f theta0 + phi).
+    Sine {
+        /// A (N m).
+        amplitude_nm: f64,
+        /// f, cycles per radian of input angle.
+        frequency_cycles_per_rad: f64,
+        /// phi (deg).
+        #[serde(default)]
+        phase_deg: f64,
+        /// What phi is measured from.
+        #[serde(default)]
+        phase_reference: PhaseReference,
+    },
+    /// sum_k A_k sin(2 pi f_k theta0 + phi_k).
+    Harmonics {
+        /// A_k (N m).
+        amplitudes_nm: Vec<f64>,
+        /// f_k, cycles per radian of input angle, one per amplitude.
+        frequencies_cycles_per_rad: Vec<f64>,
+        /// phi_k (deg), one per amplitude; absent: all 0.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        phases_deg: Option<Vec<f64>>,
+        /// What the phases are measured from.
+        #[serde(default)]
+        phase_reference: PhaseReference,
+    },
+}
+
+/// What the phase of a sine law is measured from.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PhaseReference {
+    /// The motor angle: phi is the phase at theta0 = 0.
+    #[default]
+    #[serde(rename = "motor")]
+    Motor,
+    /// Gear 1's first index-error harmonic.
+    #[serde(rename = "gear1.index")]
+    Gear1Index,
+    /// Gear 2's first index-error harmonic.
+    #[serde(rename = "gear2.index")]
+    Gear2Index,
+    /// Gear 3's first index-error harmonic.
+    #[serde(rename = "gear3.index")]
+    Gear3Index,
+    /// Gear 4's first index-error harmonic.
+    #[serde(rename = "gear4.index")]
+    Gear4Index,
+}
+
+impl PhaseReference {
+    /// The gear (1 to 4) whose index error the phase is locked to.
+    pub fn gear(self) -> Option<usize> {
+        match self {
+            PhaseReference::Motor => None,
+            PhaseReference::Gear1Index => Some(1),
+            PhaseReference::Gear2Index => Some(2),
+            PhaseReference::Gear3Index => Some(3),
+            PhaseReference::Gear4Index => Some(4),
+        }
+    }
 }
 
 /// The load.
@@ -326,6 +421,9 @@ pub enum LoadTorqueSpec {
         /// phi (deg).
         #[serde(default)]
         phase_deg: f64,
+        /// What phi is measured from.
+        #[serde(default)]
+        phase_reference: PhaseReference,
     },
     /// Supplied by a co-simulation host.
     External {},

@@ -214,8 +214,18 @@ impl Scenario {
             self.provenance.locate_among(error, &shaped_by)
         };
         let diameter_mm = 2.0 * geometry.pitch_radius * 1e3;
-        let (amplitudes, tolerance) = spec
-            .errors
+        // A pair's grade stands for both its gears' error tables.
+        let pair_grade = pair.grade.map(|grade| ErrorSpec::Iso1328 {
+            grade,
+            edition: pair.grade_edition,
+            extrapolate: pair.grade_extrapolate,
+            profile_cycles: 1.0,
+            profile_phase_deg: None,
+            index_phases_deg: None,
+        });
+        let (amplitudes, tolerance) = pair_grade
+            .as_ref()
+            .unwrap_or(&spec.errors)
             .amplitudes(pair.module_mm, diameter_mm)
             .map_err(design_error)?;
         let ErrorAmplitudes {
@@ -226,6 +236,14 @@ impl Scenario {
             profile_phase_deg,
             index_phases_deg,
         } = amplitudes;
+        let (slope_um, form_um) = (
+            slope_um * pair.profile_error_scale,
+            form_um * pair.profile_error_scale,
+        );
+        let index_um: Vec<f64> = index_um
+            .iter()
+            .map(|a| a * pair.index_error_scale)
+            .collect();
         let drawn = seeded_phases(self.error_seed, number as u32, index_um.len());
         let phases = GearPhases {
             profile: profile_phase_deg.map_or(drawn.profile, f64::to_radians),

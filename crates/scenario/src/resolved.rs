@@ -8,7 +8,7 @@ use std::f64::consts::TAU;
 use serde::{Deserialize, Serialize};
 use spurdyn_stiffness::MeshStiffness;
 
-use crate::format::{DriveSpec, LoadTorqueSpec, ShaftSpec};
+use crate::format::{DriveSpec, LoadTorqueSpec, PhaseReference, ShaftSpec, ShapingSpec};
 use crate::resolve::{DriveGeometry, mm};
 use crate::{Scenario, ScenarioError};
 
@@ -56,10 +56,12 @@ pub enum DriveLaw {
         /// Integral gain (N m/rad); `None`: the model's default.
         gain_ki: Option<f64>,
     },
-    /// A given motor torque (N m).
+    /// A given motor torque.
     Torque {
-        /// M0 (N m).
+        /// Mean M0 (N m): as given, or the load's mean reflected to the motor.
         torque: f64,
+        /// Speed the run starts at (input revolutions per second, Hz).
+        speed_hz: f64,
     },
     /// The motor angle follows the speed exactly.
     PrescribedMotion {
@@ -69,14 +71,13 @@ pub enum DriveLaw {
 }
 
 impl DriveLaw {
-    /// The nominal input speed (Hz): the servo's reference or the prescribed
-    /// speed; a torque drive has none (0).
+    /// The nominal input speed (Hz): the servo's reference, the prescribed
+    /// speed, or the speed a torque drive starts at.
     pub fn speed_hz(&self) -> f64 {
         match *self {
-            DriveLaw::SpeedServo { speed_hz, .. } | DriveLaw::PrescribedMotion { speed_hz } => {
-                speed_hz
-            }
-            DriveLaw::Torque { .. } => 0.0,
+            DriveLaw::SpeedServo { speed_hz, .. }
+            | DriveLaw::PrescribedMotion { speed_hz }
+            | DriveLaw::Torque { speed_hz, .. } => speed_hz,
         }
     }
 }
@@ -136,6 +137,15 @@ impl Load {
         }
     }
 
+    /// The law's mean over the run (N m); an external load's is taken as 0.
+    pub fn mean(&self) -> f64 {
+        match *self {
+            Load::Constant { torque } => torque,
+            Load::Linear { mean, .. } | Load::Sine { mean, .. } => mean,
+            Load::External => 0.0,
+        }
+    }
+
     /// M5 at input angle `theta0`, with `external` the input value.
     #[inline]
     pub fn torque(&self, theta0: f64, external: f64) -> f64 {
@@ -150,6 +160,53 @@ impl Load {
             } => mean + amplitude * (TAU * frequency * theta0 + phase).sin(),
             Load::External => external,
         }
+    }
+}
+
+/// One harmonic of the input angle, `amplitude sin(2 pi frequency theta0 + phase)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Wave {
+    /// Amplitude (N m).
+    #[serde(rename = "amplitude_nm")]
+    pub amplitude: f64,
+    /// Cycles per radian of input angle.
+    #[serde(rename = "frequency_cycles_per_rad")]
+    pub frequency: f64,
+    /// Phase at theta0 = 0 (rad), any phase reference resolved.
+    #[serde(rename = "phase_rad")]
+    pub phase: f64,
+}
+
+/// A motor torque added to the drive's (N m): a sum of [`Wave`]s of the input
+/// angle; empty for none.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct Shaping {
+    /// The harmonics.
+    pub waves: Vec<Wave>,
+}
+
+impl Shaping {
+    /// Whether it adds nothing.
+    pub fn is_empty(&self) -> bool {
+        self.waves.is_empty()
+    }
+
+    /// The torque at input angle `theta0` (N m).
+    #[inline]
+    pub fn torque(&self, theta0: f64) -> f64 {
+        self.waves
+            .iter()
+            .map(|w| w.amplitude * (TAU * w.frequency * theta0 + w.phase).sin())
+            .sum()
+    }
+
+    /// d torque / d theta0 (N m/rad).
+    #[inline]
+    pub fn slope(&self, theta0: f64) -> f64 {
+        self.waves
+            .iter()
+            .map(|w| w.amplitude * TAU * w.frequency * (TAU * w.frequency * theta0 + w.phase).cos())
+            .sum()
     }
 }
 
@@ -189,6 +246,8 @@ pub struct ResolvedDrive {
     pub contact: ContactModel,
     /// Motor torque law.
     pub drive: DriveLaw,
+    /// Torque added to the servo's or the torque drive's (none for prescribed motion).
+    pub shaping: Shaping,
     /// Load torque law.
     pub load: Load,
     /// Run length and output.
@@ -223,20 +282,10 @@ impl Scenario {
             shaft("shafts.mid", &self.shafts.mid)?,
             shaft("shafts.output", &self.shafts.output)?,
         ];
-        let drive = match self.drive {
-            DriveSpec::SpeedServo {
-                speed_rev_s,
-                gain_kp,
-                gain_ki,
-            } => DriveLaw::SpeedServo {
-                speed_hz: speed_rev_s,
-                gain_kp,
-                gain_ki,
-            },
-            DriveSpec::Torque { torque_nm } => DriveLaw::Torque { torque: torque_nm },
-            DriveSpec::PrescribedMotion { speed_rev_s } => DriveLaw::PrescribedMotion {
-                speed_hz: speed_rev_s,
-            },
+        let speed_hz = match self.drive {
+            DriveSpec::SpeedServo { speed_rev_s, .. }
+            | DriveSpec::Torque { speed_rev_s, .. }
+            | DriveSpec::PrescribedMotion { speed_rev_s } => speed_rev_s,
         };
         let run = ResolvedRun {
             t_end: self.run.t_end_s,
@@ -246,7 +295,7 @@ impl Scenario {
         let load = match self.load.torque {
             LoadTorqueSpec::Constant { torque_nm } => Load::Constant { torque: torque_nm },
             LoadTorqueSpec::Linear { mean_nm } => {
-                let theta_end = TAU * drive.speed_hz() * run.t_end;
+                let theta_end = TAU * speed_hz * run.t_end;
                 if theta_end.abs() < f64::MIN_POSITIVE {
                     return Err(self.locate(ScenarioError::Design {
                         key: "load.torque".into(),
@@ -263,13 +312,46 @@ impl Scenario {
                 amplitude_nm,
                 frequency_cycles_per_rad,
                 phase_deg,
+                phase_reference,
             } => Load::Sine {
                 mean: mean_nm,
                 amplitude: amplitude_nm,
                 frequency: frequency_cycles_per_rad,
-                phase: phase_deg.to_radians(),
+                phase: self.phase(
+                    &geometry,
+                    phase_deg,
+                    phase_reference,
+                    "load.torque.phase_reference",
+                )?,
             },
             LoadTorqueSpec::External {} => Load::External,
+        };
+        let (drive, shaping) = match &self.drive {
+            DriveSpec::SpeedServo {
+                gain_kp,
+                gain_ki,
+                shaping,
+                ..
+            } => (
+                DriveLaw::SpeedServo {
+                    speed_hz,
+                    gain_kp: *gain_kp,
+                    gain_ki: *gain_ki,
+                },
+                shaping,
+            ),
+            DriveSpec::Torque {
+                torque_nm, shaping, ..
+            } => {
+                let ratio = geometry.pairs[0].ratio * geometry.pairs[1].ratio;
+                let torque = torque_nm.unwrap_or(load.mean() / ratio);
+                (DriveLaw::Torque { torque, speed_hz }, shaping)
+            }
+            DriveSpec::PrescribedMotion { .. } => (DriveLaw::PrescribedMotion { speed_hz }, &None),
+        };
+        let shaping = match shaping {
+            None => Shaping::default(),
+            Some(spec) => self.shaping(&geometry, spec)?,
         };
         Ok(ResolvedDrive {
             geometry,
@@ -283,8 +365,81 @@ impl Scenario {
             mesh_damping_ratio: self.mesh.damping_ratio,
             contact: self.mesh.contact,
             drive,
+            shaping,
             load,
             run,
         })
+    }
+
+    /// A law's phase at theta0 = 0 (rad): `phase_deg` from the motor angle,
+    /// or from the first index-error harmonic of the gear `reference` names
+    /// (`key` in errors), so a phase found for one gear set keeps its meaning
+    /// for every seed: the law is then in phase with that harmonic at
+    /// `phase_deg` = 0, when it turns once per revolution of that gear.
+    fn phase(
+        &self,
+        geometry: &DriveGeometry,
+        phase_deg: f64,
+        reference: PhaseReference,
+        key: &str,
+    ) -> Result<f64, ScenarioError> {
+        let phase = phase_deg.to_radians();
+        let Some(gear) = reference.gear() else {
+            return Ok(phase);
+        };
+        let pair = (gear - 1) / 2;
+        let offset = geometry.maps[pair].tooth_angle_offsets()[(gear - 1) % 2];
+        match geometry.gears[gear - 1].phases.index.first() {
+            Some(psi) => Ok(phase + offset + psi),
+            None => Err(self.locate(ScenarioError::Design {
+                key: key.to_string(),
+                message: format!("gear{gear} has no index-error harmonic to lock the phase to"),
+            })),
+        }
+    }
+
+    /// The drive's shaping law.
+    fn shaping(
+        &self,
+        geometry: &DriveGeometry,
+        spec: &ShapingSpec,
+    ) -> Result<Shaping, ScenarioError> {
+        let key = "drive.shaping.phase_reference";
+        let waves = match spec {
+            ShapingSpec::Sine {
+                amplitude_nm,
+                frequency_cycles_per_rad,
+                phase_deg,
+                phase_reference,
+            } => vec![Wave {
+                amplitude: *amplitude_nm,
+                frequency: *frequency_cycles_per_rad,
+                phase: self.phase(geometry, *phase_deg, *phase_reference, key)?,
+            }],
+            ShapingSpec::Harmonics {
+                amplitudes_nm,
+                frequencies_cycles_per_rad,
+                phases_deg,
+                phase_reference,
+            } => {
+                let phases = phases_deg
+                    .clone()
+                    .unwrap_or_else(|| vec![0.0; amplitudes_nm.len()]);
+                let mut waves = Vec::with_capacity(amplitudes_nm.len());
+                for ((a, f), p) in amplitudes_nm
+                    .iter()
+                    .zip(frequencies_cycles_per_rad)
+                    .zip(phases)
+                {
+                    waves.push(Wave {
+                        amplitude: *a,
+                        frequency: *f,
+                        phase: self.phase(geometry, p, *phase_reference, key)?,
+                    });
+                }
+                waves
+            }
+        };
+        Ok(Shaping { waves })
     }
 }

@@ -287,6 +287,9 @@ const EXPLICIT: &[&str] = &["explicit"];
 const ISO1328: &[&str] = &["iso1328"];
 const SPEED: &[&str] = &["speed_servo", "prescribed_motion"];
 const SINE: &[&str] = &["sine"];
+const HARMONICS: &[&str] = &["harmonics"];
+/// What a sine law's phase is measured from.
+const PHASE_REFERENCE: &str = "what the phase is measured from: \"motor\" (the motor angle: the phase at theta0 = 0) | \"gear1.index\" ... \"gear4.index\" (that gear's first index-error harmonic: at phase 0 a law turning once per revolution of the gear is in phase with it, for every error seed)";
 
 /// Every key and table of the format, in the order `spurdyn init` prints them.
 pub const KEYS: &[Key] = &[
@@ -460,6 +463,39 @@ pub const KEYS: &[Key] = &[
         "count",
         "initial wheel tooth offset n0",
     ),
+    Key::plain(
+        "pair*.grade",
+        "integer",
+        "ISO 1328-1 grade of both gears of the pair: their errors become this grade's tolerances (fHa = fHaT, ffa = ffaT, A_1 = FpT, fr = 1, phases from error_seed), as if each gear's errors were { kind = \"iso1328\", grade = ... }",
+    )
+    .optional("each gear's own errors")
+    .within(Range::Closed(0.0, 12.0)),
+    Key::plain(
+        "pair*.grade_edition",
+        "choice",
+        "edition of pair*.grade: \"2013\" | \"1995\"",
+    )
+    .optional("\"2013\""),
+    Key::plain(
+        "pair*.grade_extrapolate",
+        "true/false",
+        "compute pair*.grade's tolerances outside the standard's scope",
+    )
+    .optional("false: out of scope is an error"),
+    Key::plain(
+        "pair*.profile_error_scale",
+        "dimensionless",
+        "factor on both gears' profile error amplitudes (slope and form)",
+    )
+    .optional("1")
+    .within(Range::Closed(0.0, 100.0)),
+    Key::plain(
+        "pair*.index_error_scale",
+        "dimensionless",
+        "factor on both gears' index error amplitudes",
+    )
+    .optional("1")
+    .within(Range::Closed(0.0, 100.0)),
     Key::table(
         "materials",
         "User materials, by name: they add to or replace the built-in ones.",
@@ -532,13 +568,20 @@ pub const KEYS: &[Key] = &[
     Key::plain(
         "drive.kind",
         "choice",
-        "speed_servo (PI control of the motor speed) | torque (a given motor torque) | prescribed_motion (the motor angle follows the speed exactly)",
+        "speed_servo (PI control of the motor speed) | torque (a given motor torque: a mean and an optional shaping; the run starts in steady state at speed_rev_s) | prescribed_motion (the motor angle follows the speed exactly)",
     ),
     Key::value(
         "drive.speed_rev_s",
         "speed (the servo's reference), input revolutions per second",
     )
     .of(SPEED)
+    .within(Range::Closed(-1000.0, 1000.0)),
+    Key::value(
+        "drive.speed_rev_s",
+        "speed the run starts at, every body turning with it in quasi-static equilibrium, input revolutions per second",
+    )
+    .of(&["torque"])
+    .optional("0: the run starts at rest")
     .within(Range::Closed(-1000.0, 1000.0)),
     Key::plain("drive.gain_kp", "N m s/rad", "proportional gain Kp")
         .of(&["speed_servo"])
@@ -548,9 +591,52 @@ pub const KEYS: &[Key] = &[
         .of(&["speed_servo"])
         .optional("Kp w_c / 4")
         .within(NON_NEGATIVE),
-    Key::value("drive.torque_nm", "motor torque")
+    Key::value("drive.torque_nm", "mean motor torque")
         .of(&["torque"])
+        .optional("the torque that holds drive.speed_rev_s against the load's mean: the mean load over the total ratio")
         .within(Range::Finite),
+    Key::table(
+        "drive.shaping",
+        "A motor torque added to the servo's (feedforward) or to the torque drive's mean: the paper's load sine realised by the input torque.",
+    )
+    .of(&["speed_servo", "torque"])
+    .optional("none"),
+    Key::plain(
+        "drive.shaping.kind",
+        "choice",
+        "sine (A sin(2 pi f theta0 + phi)) | harmonics (sum of A_k sin(2 pi f_k theta0 + phi_k))",
+    ),
+    Key::value("drive.shaping.amplitude_nm", "the amplitude A")
+        .of(SINE)
+        .within(Range::Finite),
+    Key::value(
+        "drive.shaping.frequency_cycles_per_rad",
+        "f, cycles per radian of input angle (1/(2 pi): once per input revolution)",
+    )
+    .of(SINE)
+    .within(NON_NEGATIVE),
+    Key::value("drive.shaping.phase_deg", "the phase phi")
+        .of(SINE)
+        .optional("0")
+        .within(Range::Finite),
+    Key::value(
+        "drive.shaping.amplitudes_nm",
+        "the amplitudes A_k, at most 64 (the range is each one's)",
+    )
+    .of(HARMONICS)
+    .within(Range::Finite),
+    Key::value(
+        "drive.shaping.frequencies_cycles_per_rad",
+        "f_k, cycles per radian of input angle, one per amplitude",
+    )
+    .of(HARMONICS)
+    .within(NON_NEGATIVE),
+    Key::value("drive.shaping.phases_deg", "the phases phi_k, one per amplitude")
+        .of(HARMONICS)
+        .optional("all 0")
+        .within(Range::Finite),
+    Key::plain("drive.shaping.phase_reference", "choice", PHASE_REFERENCE)
+        .optional("\"motor\""),
     Key::table("load", "The load (the solar wing)."),
     Key::value("load.inertia_kg_m2", "load inertia J5").within(POSITIVE),
     Key::table("load.torque", "The load's resisting torque M5."),
@@ -578,6 +664,9 @@ pub const KEYS: &[Key] = &[
         .of(SINE)
         .optional("0")
         .within(Range::Finite),
+    Key::plain("load.torque.phase_reference", "choice", PHASE_REFERENCE)
+        .of(SINE)
+        .optional("\"motor\""),
     Key::table("run", "Run length and output."),
     Key::value("run.t_end_s", "simulated time").within(Range::AboveTo(0.0, MAX_RUN_S)),
     Key::value(

@@ -9,7 +9,7 @@
 
 use toml::{Table, Value};
 
-use crate::format::ErrorSpec;
+use crate::format::{DriveSpec, ErrorSpec, ShapingSpec};
 use crate::schema::doc_for;
 use crate::{Scenario, ScenarioError};
 
@@ -116,6 +116,41 @@ impl Scenario {
                         phases.len()
                     ),
                 });
+            }
+        }
+        let shaping = match &self.drive {
+            DriveSpec::SpeedServo { shaping, .. } | DriveSpec::Torque { shaping, .. } => shaping,
+            DriveSpec::PrescribedMotion { .. } => &None,
+        };
+        if let Some(ShapingSpec::Harmonics {
+            amplitudes_nm,
+            frequencies_cycles_per_rad,
+            phases_deg,
+            ..
+        }) = shaping
+        {
+            let n = amplitudes_nm.len();
+            if n > MAX_HARMONICS {
+                return Err(ScenarioError::Range {
+                    key: "drive.shaping.amplitudes_nm".into(),
+                    value: format!("{n} harmonics"),
+                    allowed: format!("at most {MAX_HARMONICS} harmonics"),
+                });
+            }
+            let lengths = [
+                (
+                    "frequencies_cycles_per_rad",
+                    Some(frequencies_cycles_per_rad.len()),
+                ),
+                ("phases_deg", phases_deg.as_ref().map(Vec::len)),
+            ];
+            for (name, len) in lengths {
+                if let Some(len) = len.filter(|&len| len != n) {
+                    return Err(ScenarioError::Design {
+                        key: format!("drive.shaping.{name}"),
+                        message: format!("{len} values for {n} amplitudes; give one per amplitude"),
+                    });
+                }
             }
         }
         let (t, settle, rate) = (self.run.t_end_s, self.run.settle_s, self.run.output_rate_hz);

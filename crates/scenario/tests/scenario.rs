@@ -2,7 +2,7 @@
 
 use spurdyn_geometry::iso1328::{Edition, ToleranceQuery, tolerances};
 use spurdyn_scenario::format::{ErrorSpec, LoadTorqueSpec};
-use spurdyn_scenario::{Edit, Scenario, ScenarioError};
+use spurdyn_scenario::{Edit, Scenario, ScenarioError, Value};
 
 fn file(text: &str) -> Result<Scenario, ScenarioError> {
     Scenario::from_toml(text, "test.toml", &[])
@@ -333,4 +333,108 @@ fn runs_too_long_to_hold_are_refused_by_key() {
         "{err}"
     );
     assert_eq!(key_of(file("[run]\nt_end_s = 1e7\n")), "run.t_end_s");
+}
+
+/// `pair2.grade` is the same as giving both its gears that grade one by one.
+#[test]
+fn a_pair_grade_is_both_gears_at_that_grade() {
+    let pair = Scenario::load("paper-baseline", &[Edit::new("pair2.grade", 5)]).unwrap();
+    let iso = Value::kind("iso1328", &[("grade", Value::Integer(5))]);
+    let gears = Scenario::load(
+        "paper-baseline",
+        &[
+            Edit::new("gear3.errors", iso.clone()),
+            Edit::new("gear4.errors", iso),
+        ],
+    )
+    .unwrap();
+    let (a, b) = (pair.geometry().unwrap(), gears.geometry().unwrap());
+    for g in 0..4 {
+        assert_eq!(a.gears[g].errors, b.gears[g].errors, "gear {}", g + 1);
+        assert_eq!(a.gears[g].tolerances, b.gears[g].tolerances);
+    }
+    let base = Scenario::preset("paper-baseline")
+        .unwrap()
+        .geometry()
+        .unwrap();
+    assert_ne!(a.gears[2].errors, base.gears[2].errors);
+    assert_eq!(a.gears[0].errors, base.gears[0].errors);
+}
+
+/// The scales multiply both gears' amplitudes of their kind, nothing else.
+#[test]
+fn pair_error_scales_multiply_both_gears_amplitudes() {
+    let scaled = Scenario::load(
+        "paper-baseline",
+        &[
+            Edit::new("pair2.index_error_scale", 0.5),
+            Edit::new("pair1.profile_error_scale", 1.5),
+        ],
+    )
+    .unwrap()
+    .geometry()
+    .unwrap();
+    let base = Scenario::preset("paper-baseline")
+        .unwrap()
+        .geometry()
+        .unwrap();
+    for g in 0..4 {
+        let (s, b) = (&scaled.gears[g].errors, &base.gears[g].errors);
+        let (pe, ie) = if g < 2 { (1.5, 1.0) } else { (1.0, 0.5) };
+        assert_eq!(s.profile.slope, b.profile.slope * pe, "gear {}", g + 1);
+        assert_eq!(s.profile.form, b.profile.form * pe);
+        for (hs, hb) in s.index.harmonics.iter().zip(&b.index.harmonics) {
+            assert!((hs.amplitude - hb.amplitude * ie).abs() <= 1e-21);
+            assert_eq!(hs.phase, hb.phase);
+        }
+    }
+}
+
+/// A torque drive given no torque holds its speed against the load's mean:
+/// the mean load over the total ratio.
+#[test]
+fn a_torque_drive_without_torque_balances_the_mean_load() {
+    let drive = Value::kind("torque", &[("speed_rev_s", 1.0.into())]);
+    let sine = Value::kind(
+        "sine",
+        &[
+            ("mean_nm", 0.08.into()),
+            ("amplitude_nm", 0.2.into()),
+            ("frequency_cycles_per_rad", 0.1.into()),
+        ],
+    );
+    let s = Scenario::load(
+        "paper-baseline",
+        &[Edit::new("drive", drive), Edit::new("load.torque", sine)],
+    )
+    .unwrap();
+    let r = s.resolve().unwrap();
+    let ratio = r.geometry.pairs[0].ratio * r.geometry.pairs[1].ratio;
+    assert_eq!(ratio, 100.0);
+    match r.drive {
+        spurdyn_scenario::resolved::DriveLaw::Torque { torque, speed_hz } => {
+            assert_eq!((torque, speed_hz), (0.08 / 100.0, 1.0));
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+/// A phase locked to a gear without index harmonics is refused by name.
+#[test]
+fn a_phase_locked_to_no_harmonic_is_an_error() {
+    let e = Scenario::load(
+        "paper-optimized",
+        &[
+            Edit::new("gear2.errors.index_amplitudes_um", Value::Array(vec![])),
+            Edit::new("load.torque.phase_reference", "gear2.index"),
+        ],
+    )
+    .unwrap()
+    .resolve()
+    .unwrap_err();
+    assert_eq!(e.key(), Some("load.torque.phase_reference"), "{e}");
+    assert!(
+        e.to_string().contains("gear2 has no index-error harmonic"),
+        "{e}"
+    );
 }

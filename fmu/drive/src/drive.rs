@@ -122,7 +122,12 @@ impl Overrides {
             SINE_FREQUENCY,
             SINE_PHASE,
         ];
+        let reference = mode(values, PHASE_REFERENCE)?;
+        let reference_name = ["motor", "gear1.index", "gear2.index", "gear3.index", "gear4.index"]
+            [reference as usize];
+        let reference_changed = !at_start(PHASE_REFERENCE.value_reference(), Start::Integer(reference));
         let load_changed = !at_start(LOAD_MODE.value_reference(), Start::Integer(load_mode))
+            || (load_mode == 2 && reference_changed)
             || load_parameters
                 .iter()
                 .any(|&v| changed_real(values, v).is_some());
@@ -141,10 +146,27 @@ impl Overrides {
                             values.get(SINE_FREQUENCY).into(),
                         ),
                         ("phase_deg", values.get(SINE_PHASE).to_degrees().into()),
+                        ("phase_reference", reference_name.into()),
                     ],
                 ),
             };
             edits.push(edit(LOAD_MODE, "load.torque", load));
+        }
+        let shaping = values.get(SHAPING_AMPLITUDE);
+        if shaping != 0.0 {
+            if drive_mode == 2 {
+                return Err("shaping_amplitude: prescribed motion (drive_mode 2) takes no motor torque shaping; use drive_mode 0 or 1".into());
+            }
+            let sine = Value::kind(
+                "sine",
+                &[
+                    ("amplitude_nm", shaping.into()),
+                    ("frequency_cycles_per_rad", values.get(SHAPING_FREQUENCY).into()),
+                    ("phase_deg", values.get(SHAPING_PHASE).to_degrees().into()),
+                    ("phase_reference", reference_name.into()),
+                ],
+            );
+            edits.push(edit(SHAPING_AMPLITUDE, "drive.shaping", sine));
         }
         if let Some(j) = changed_real(values, LOAD_INERTIA) {
             edits.push(edit(LOAD_INERTIA, "load.inertia_kg_m2", j));
@@ -437,6 +459,31 @@ mod tests {
             arcsec.factor.to_bits(),
             spurdyn_model::metrics::ARCSEC_PER_RAD.to_bits()
         );
+    }
+
+    #[test]
+    fn shaping_and_phase_reference_reach_the_laws() {
+        let mut v = Values::new(TABLE);
+        v.set(DRIVE_MODE, 0);
+        v.set(LOAD_MODE, 2);
+        v.set(SHAPING_AMPLITUDE, 1e-3);
+        let motor = Overrides::from_values(&v).unwrap().params().unwrap();
+        assert_eq!(motor.shaping.waves.len(), 1);
+        assert_eq!(motor.shaping.waves[0].amplitude, 1e-3);
+        assert_eq!(motor.shaping.waves[0].phase, 0.0);
+        v.set(PHASE_REFERENCE, 1);
+        let locked = Overrides::from_values(&v).unwrap().params().unwrap();
+        // Locked: both sines start at gear 1's index phase (and tooth offset).
+        let gear1 = locked.geometry.gears[0].phases.index[0]
+            + locked.meshes[0].map.tooth_angle_offsets()[0];
+        assert!((locked.shaping.waves[0].phase - gear1).abs() < 1e-15);
+        match locked.load {
+            Load::Sine { phase, .. } => assert!((phase - gear1).abs() < 1e-15),
+            other => panic!("{other:?}"),
+        }
+        v.set(DRIVE_MODE, 2);
+        let e = Overrides::from_values(&v).unwrap_err();
+        assert!(e.starts_with("shaping_amplitude:"), "{e}");
     }
 
     #[test]

@@ -59,7 +59,20 @@ spurdyn_fmi2::variables! {
         .description("Sine load cycles per radian of input angle (1/(2 pi): once per input revolution)");
     /// phi_L.
     pub const SINE_PHASE: RealVar = real("sine_phase").parameter().start(0.0).unit("rad").display_unit("deg")
-        .description("Phase of the sine load");
+        .description("Phase of the sine load, from the reference phase_reference names");
+    /// A of the motor torque shaping.
+    pub const SHAPING_AMPLITUDE: RealVar = real("shaping_amplitude").parameter().start(0.0).unit("N.m")
+        .description("Amplitude of a sine added to the motor torque (drive_mode 0: on motor_torque; 1: feedforward on the servo's); 0: none");
+    /// f of the shaping.
+    pub const SHAPING_FREQUENCY: RealVar = real("shaping_frequency").parameter().start(1.0 / std::f64::consts::TAU).unit("1/rad")
+        .bounds(key("drive.shaping.frequency_cycles_per_rad").range.si_bounds(1.0))
+        .description("Motor torque sine cycles per radian of input angle");
+    /// phi of the shaping.
+    pub const SHAPING_PHASE: RealVar = real("shaping_phase").parameter().start(0.0).unit("rad").display_unit("deg")
+        .description("Phase of the motor torque sine, from the reference phase_reference names");
+    /// What the sines' phases are measured from.
+    pub const PHASE_REFERENCE: IntegerVar = integer("phase_reference").parameter().start(0).range(0, 4)
+        .description("Phase reference of the sine load and the motor torque sine: 0 the motor angle; 1-4 the first index-error harmonic of gear 1-4 (a phase then means the same for every error_seed)");
     /// Normal backlash of pair 1.
     pub const BACKLASH1: RealVar = real("backlash1").parameter().start(10e-6).unit("m").display_unit("um")
         .bounds(key("pair*.normal_backlash_um").range.si_bounds(UM_PER_M))

@@ -54,6 +54,11 @@ fn every_kind() -> Vec<(&'static str, Table)> {
         errors = { profile_phase_deg = 1.0, index_phases_deg = [1.0] }
         [pair1]
         centre_distance_mm = 13.5
+        grade = 6
+        grade_edition = "1995"
+        grade_extrapolate = true
+        profile_error_scale = 0.5
+        index_error_scale = 2.0
         [materials.bronze]
         youngs_modulus_gpa = 110.0
         poisson_ratio = 0.34
@@ -62,19 +67,21 @@ fn every_kind() -> Vec<(&'static str, Table)> {
         [drive]
         gain_kp = 1.0
         gain_ki = 1.0
+        shaping = { kind = "harmonics", amplitudes_nm = [1e-4, 2e-4], frequencies_cycles_per_rad = [0.1, 0.2], phases_deg = [0.0, 10.0], phase_reference = "gear2.index" }
         [load.torque]
         kind = "sine"
         mean_nm = 0.1
         amplitude_nm = 0.1
         frequency_cycles_per_rad = 0.1
         phase_deg = 1.0
+        phase_reference = "gear1.index"
     "#;
     let mut scenarios = vec![(
         "every optional key",
         Scenario::from_toml(all_optional, "all", &[]).unwrap(),
     )];
     for set in [
-        r#"drive={ kind = "torque", torque_nm = 1.0 }"#,
+        r#"drive={ kind = "torque", torque_nm = 1.0, speed_rev_s = 1.0, shaping = { kind = "sine", amplitude_nm = 1e-3, frequency_cycles_per_rad = 0.2, phase_deg = 5.0, phase_reference = "motor" } }"#,
         r#"drive={ kind = "prescribed_motion", speed_rev_s = 1.0 }"#,
         r#"load.torque={ kind = "linear", mean_nm = 1.0 }"#,
         r#"load.torque={ kind = "external" }"#,
