@@ -8,7 +8,7 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use clap::{Args, ValueEnum};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use spurdyn_model::channels::{self, Reading};
 use spurdyn_model::integrator::Stats;
 use spurdyn_model::metrics::{Metrics, metrics};
@@ -205,9 +205,13 @@ fn write_timeseries(path: &Path, samples: &[Sample]) -> Result<(), String> {
     std::fs::write(path, out).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
-/// How the run figures are drawn (`simulate` and `static` options).
+/// How the run figures are drawn and which files are written (`simulate`
+/// and `static` options).
 #[derive(Debug, Clone, Args)]
 pub struct FigureArgs {
+    /// Which files to write.
+    #[arg(long, value_enum, default_value = "all")]
+    pub write: Write,
     /// Unit of the LTE in the figures (the CSV is always in rad).
     #[arg(long, value_enum, default_value = "arcsec")]
     pub lte_unit: AngleUnit,
@@ -226,7 +230,32 @@ impl FigureArgs {
     }
 }
 
-/// Writes `dir/timeseries.csv`, `dir/summary.json` and the figures of `run`.
+/// Which of a run's files are written (`--write`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Write {
+    /// timeseries.csv, summary.json and the figures.
+    #[default]
+    All,
+    /// timeseries.csv and summary.json, no figures.
+    Data,
+    /// summary.json only: for batches of thousands of cases.
+    Summary,
+}
+
+impl Write {
+    /// The files a run writes, for reports.
+    pub fn files(self) -> &'static str {
+        match self {
+            Write::All => "timeseries.csv, summary.json, lte.png, spectrum.png, mesh.png",
+            Write::Data => "timeseries.csv, summary.json",
+            Write::Summary => "summary.json",
+        }
+    }
+}
+
+/// Writes `dir/summary.json` of `run` and, as `what` asks, `dir/timeseries.csv`
+/// and the figures.
 pub fn write(
     dir: &Path,
     scenario: &str,
@@ -234,9 +263,12 @@ pub fn write(
     mode: Mode,
     run: &Run,
     figures: &FigureOptions,
+    what: Write,
 ) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    write_timeseries(&dir.join("timeseries.csv"), &run.samples)?;
+    if what != Write::Summary {
+        write_timeseries(&dir.join("timeseries.csv"), &run.samples)?;
+    }
     let counters = run.stats.map(|s| Counters {
         steps: s.steps,
         rejected_steps: s.rejected,
@@ -257,7 +289,10 @@ pub fn write(
     })?;
     let path = dir.join("summary.json");
     std::fs::write(&path, json).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    crate::figures::write_run_figures(dir, p, &run.samples, &run.metrics, figures)
+    if what == Write::All {
+        crate::figures::write_run_figures(dir, p, &run.samples, &run.metrics, figures)?;
+    }
+    Ok(())
 }
 
 /// The one-line report of a run.

@@ -40,12 +40,12 @@ pub struct SimulateArgs {
     figures: FigureArgs,
 }
 
-fn report(out: &std::path::Path, m: &spurdyn_model::metrics::Metrics) -> String {
+fn report(out: &std::path::Path, m: &spurdyn_model::metrics::Metrics, what: run::Write) -> String {
     format!(
-        "{}\nwrote {} and {}, lte.png, spectrum.png, mesh.png",
+        "{}\nwrote {} in {}",
         run::headline(m),
-        out.join("timeseries.csv").display(),
-        out.join("summary.json").display()
+        what.files(),
+        out.display()
     )
 }
 
@@ -64,8 +64,9 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, String> {
         mode,
         &result,
         &args.figures.options(),
+        args.figures.write,
     )?;
-    Ok(report(&args.out, &result.metrics))
+    Ok(report(&args.out, &result.metrics, args.figures.write))
 }
 
 /// Runs `spurdyn static`: the loaded static TE at the input angles the nominal
@@ -81,6 +82,7 @@ pub fn static_te(args: &StaticArgs) -> Result<String, String> {
         Mode::Static,
         &result,
         &args.figures.options(),
+        args.figures.write,
     )?;
-    Ok(report(&args.out, &result.metrics))
+    Ok(report(&args.out, &result.metrics, args.figures.write))
 }

@@ -11,7 +11,7 @@ use crate::ScenarioArgs;
 use crate::batch::manifest::{Case, Kind, Manifest, Shard, case_id};
 use crate::batch::rows::{METRICS, Row};
 use crate::batch::{self, Execution};
-use crate::run::DynamicArgs;
+use crate::run::{DynamicArgs, Write};
 
 /// The batch options shared by `sweep` and `montecarlo`.
 #[derive(Debug, Args)]
@@ -26,6 +26,10 @@ pub struct BatchArgs {
     /// Output directory (created if missing).
     #[arg(long)]
     pub out: PathBuf,
+    /// Which files each case writes under cases/ (the rows file and the
+    /// batch's own figure are always written).
+    #[arg(long, value_enum, default_value = "all")]
+    pub write: Write,
     /// Run only the I-th of N deterministic slices of the cases (e.g. 3/8);
     /// `spurdyn merge` joins the slices' directories.
     #[arg(long, value_name = "I/N")]
@@ -77,6 +81,7 @@ impl BatchArgs {
             columns,
             cases,
             metric: metric.to_string(),
+            write: self.write,
             shard: self.shard.as_deref().map(Shard::parse).transpose()?,
         })
     }

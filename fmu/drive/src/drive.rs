@@ -123,9 +123,15 @@ impl Overrides {
             SINE_PHASE,
         ];
         let reference = mode(values, PHASE_REFERENCE)?;
-        let reference_name = ["motor", "gear1.index", "gear2.index", "gear3.index", "gear4.index"]
-            [reference as usize];
-        let reference_changed = !at_start(PHASE_REFERENCE.value_reference(), Start::Integer(reference));
+        let reference_name = [
+            "motor",
+            "gear1.index",
+            "gear2.index",
+            "gear3.index",
+            "gear4.index",
+        ][reference as usize];
+        let reference_changed =
+            !at_start(PHASE_REFERENCE.value_reference(), Start::Integer(reference));
         let load_changed = !at_start(LOAD_MODE.value_reference(), Start::Integer(load_mode))
             || (load_mode == 2 && reference_changed)
             || load_parameters
@@ -161,7 +167,10 @@ impl Overrides {
                 "sine",
                 &[
                     ("amplitude_nm", shaping.into()),
-                    ("frequency_cycles_per_rad", values.get(SHAPING_FREQUENCY).into()),
+                    (
+                        "frequency_cycles_per_rad",
+                        values.get(SHAPING_FREQUENCY).into(),
+                    ),
                     ("phase_deg", values.get(SHAPING_PHASE).to_degrees().into()),
                     ("phase_reference", reference_name.into()),
                 ],

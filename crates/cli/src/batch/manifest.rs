@@ -8,7 +8,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 use spurdyn_scenario::Edit;
 
-use crate::run::{DynamicArgs, Integrator, Mode};
+use crate::run::{DynamicArgs, Integrator, Mode, Write};
 
 /// The batch kinds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -101,6 +101,9 @@ pub struct Manifest {
     pub cases: Vec<Case>,
     /// The metric a sweep's chart shows.
     pub metric: String,
+    /// Which files each case writes.
+    #[serde(default)]
+    pub write: Write,
     /// The slice this directory holds (`None`: all of it).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shard: Option<Shard>,
@@ -224,6 +227,7 @@ mod tests {
                 })
                 .collect(),
             metric: "lte_pp_rad".into(),
+            write: Write::All,
             shard: None,
         };
         let mut seen = Vec::new();

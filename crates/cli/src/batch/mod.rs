@@ -51,6 +51,7 @@ fn run_case(manifest: &Manifest, mode: Mode, case: &Case, dir: &Path) -> Row {
                 mode,
                 &output,
                 &crate::figures::FigureOptions::default(),
+                manifest.write,
             )?;
             Ok(output.metrics)
         });
