@@ -18,7 +18,7 @@ use std::path::Path;
 use clap::ValueEnum;
 use plotters::style::{Color, RGBAColor, RGBColor};
 use spurdyn_model::metrics::{ARCSEC_PER_RAD, Metrics, window};
-use spurdyn_model::signal::amplitude_spectrum;
+use spurdyn_model::signal::{SignalError, amplitude_spectrum};
 use spurdyn_model::{DriveParams, Sample};
 
 use crate::plot::{
@@ -229,9 +229,89 @@ pub fn spectrum_limit_hz(frequencies: &BTreeMap<String, f64>, nyquist_hz: f64) -
     }
 }
 
+/// The plotted part of an amplitude spectrum: the bins above DC up to the
+/// plot's upper end.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpectrumPoints {
+    /// (frequency (Hz), amplitude in the signal's unit), lowest first.
+    pub points: Vec<(f64, f64)>,
+    /// Bin spacing (Hz).
+    pub resolution_hz: f64,
+}
+
+/// The single-sided amplitude spectrum of `values` (uniform at `rate_hz`) up
+/// to `f_max_hz`. The DC bin is left out: the spectrum is detrended, it
+/// carries nothing.
+pub fn spectrum_points(
+    values: &[f64],
+    rate_hz: f64,
+    f_max_hz: f64,
+) -> Result<SpectrumPoints, SignalError> {
+    let spectrum = amplitude_spectrum(values, rate_hz)?;
+    let points = spectrum
+        .frequencies_hz
+        .iter()
+        .copied()
+        .zip(spectrum.amplitudes.iter().copied())
+        .skip(1)
+        .take_while(|(f, _)| *f <= f_max_hz)
+        .collect();
+    Ok(SpectrumPoints {
+        points,
+        resolution_hz: spectrum.resolution_hz,
+    })
+}
+
+/// A spectrum panel: `curves` from 0 to `f_max_hz` on a `scale` amplitude
+/// axis (a log axis reaches [`LOG_SPECTRUM_DEPTH`] below the highest peak of
+/// all curves), with [`markers`] at the `frequencies` that bins of
+/// `resolution_hz` resolve.
+pub fn spectrum_panel(
+    curves: Vec<Curve>,
+    y_label: String,
+    scale: Scale,
+    f_max_hz: f64,
+    frequencies: &BTreeMap<String, f64>,
+    resolution_hz: f64,
+) -> Panel {
+    let amplitudes = || {
+        curves
+            .iter()
+            .flat_map(|c| c.series.points.iter().map(|p| p.1))
+    };
+    let peak = amplitudes().fold(0.0, f64::max);
+    let y_range = match scale {
+        _ if peak <= 0.0 => None,
+        Scale::Log => {
+            let floor = amplitudes()
+                .filter(|a| *a > 0.0)
+                .fold(f64::INFINITY, f64::min)
+                .max(peak * LOG_SPECTRUM_DEPTH);
+            Some(floor / 1.5..peak * 1.5)
+        }
+        Scale::Linear => Some(0.0..peak * 1.05),
+    };
+    let lines = markers(frequencies, f_max_hz, resolution_hz)
+        .into_iter()
+        .map(|m| VerticalLine {
+            x: m.frequency_hz,
+            label: m.name,
+        })
+        .collect();
+    Panel {
+        x_label: "frequency (Hz)".into(),
+        y_label,
+        y_scale: scale,
+        x_range: Some(0.0..f_max_hz),
+        y_range,
+        curves,
+        lines,
+        ..Panel::default()
+    }
+}
+
 /// Single-sided amplitude spectrum of the LTE over the analysis window, up to
 /// [`spectrum_limit_hz`], with [`markers`] at the characteristic frequencies.
-/// The DC bin is left out: the spectrum is detrended, it carries nothing.
 pub fn spectrum_figure(
     samples: &[Sample],
     metrics: &Metrics,
@@ -244,64 +324,30 @@ pub fn spectrum_figure(
         .iter()
         .map(|s| s.lte_rad * unit.per_rad())
         .collect();
-    let spectrum = amplitude_spectrum(&lte, rate_hz)
-        .map_err(|e| format!("spectrum.png: the LTE spectrum: {e}"))?;
     let f_max = spectrum_limit_hz(&metrics.characteristic_frequencies_hz, rate_hz / 2.0);
-    let points: Vec<(f64, f64)> = spectrum
-        .frequencies_hz
-        .iter()
-        .copied()
-        .zip(spectrum.amplitudes.iter().copied())
-        .skip(1)
-        .take_while(|(f, _)| *f <= f_max)
-        .collect();
-    let peak = points.iter().map(|p| p.1).fold(0.0, f64::max);
-    let y_range = match options.spectrum_scale {
-        _ if peak <= 0.0 => None,
-        Scale::Log => {
-            let floor = points
-                .iter()
-                .map(|p| p.1)
-                .filter(|a| *a > 0.0)
-                .fold(f64::INFINITY, f64::min)
-                .max(peak * LOG_SPECTRUM_DEPTH);
-            Some(floor / 1.5..peak * 1.5)
-        }
-        Scale::Linear => Some(0.0..peak * 1.05),
-    };
-    let lines = markers(
-        &metrics.characteristic_frequencies_hz,
-        f_max,
-        spectrum.resolution_hz,
-    )
-    .into_iter()
-    .map(|m| VerticalLine {
-        x: m.frequency_hz,
-        label: m.name,
-    })
-    .collect();
+    let spectrum = spectrum_points(&lte, rate_hz, f_max)
+        .map_err(|e| format!("spectrum.png: the LTE spectrum: {e}"))?;
+    let curve = Curve::new(
+        Series {
+            label: String::new(),
+            points: spectrum.points,
+        },
+        0,
+    );
     Ok(Figure {
         title: format!(
             "LTE amplitude spectrum over {start}-{end} s (Hann window, resolution {} Hz)",
             significant(spectrum.resolution_hz)
         ),
         size: SIZE,
-        panels: vec![Panel {
-            x_label: "frequency (Hz)".into(),
-            y_label: format!("LTE amplitude ({})", unit.symbol()),
-            y_scale: options.spectrum_scale,
-            x_range: Some(0.0..f_max),
-            y_range,
-            curves: vec![Curve::new(
-                Series {
-                    label: String::new(),
-                    points,
-                },
-                0,
-            )],
-            lines,
-            ..Panel::default()
-        }],
+        panels: vec![spectrum_panel(
+            vec![curve],
+            format!("LTE amplitude ({})", unit.symbol()),
+            options.spectrum_scale,
+            f_max,
+            &metrics.characteristic_frequencies_hz,
+            spectrum.resolution_hz,
+        )],
     })
 }
 
