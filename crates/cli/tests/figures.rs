@@ -232,3 +232,183 @@ fn plot_names_a_bad_value_with_file_and_line() {
     let e = plot_error(&["--csv", text(&path), "--y", "lte_rad", "--out", text(&out)]);
     assert!(e.contains("bad.csv line 3") && e.contains("oops"), "{e}");
 }
+
+#[test]
+fn plot_takes_the_lte_by_default() {
+    let dir = temp_dir("default-y");
+    let [a, b] = two_csv_files(&dir);
+    let png = dir.join("lte.png");
+    let out = spurdyn(&[
+        "plot",
+        "--csv",
+        text(&a),
+        "--csv",
+        text(&b),
+        "--out",
+        text(&png),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(
+        common::stdout(&out)
+            .contains("lte_rad from 2 file(s), y axis LTE theta5 - theta0/i (arcsec)"),
+        "{}",
+        common::stdout(&out)
+    );
+    assert_eq!(png_size(&png), (1000, 600));
+}
+
+#[test]
+fn plot_spectrum_overlays_runs_and_marks_the_first_runs_frequencies() {
+    let dir = temp_dir("spectrum");
+    let [a, b] = two_csv_files(&dir);
+    let png = dir.join("spec.png");
+    let args = ["plot", "--spectrum", "--csv", text(&a), "--csv", text(&b)];
+    let out = spurdyn(&[&args[..], &["--out", text(&png)]].concat());
+    assert!(out.status.success(), "{}", stderr(&out));
+    // No summary.json beside the files: whole records, nothing to mark, up to
+    // the Nyquist frequency.
+    let report = common::stdout(&out);
+    assert!(
+        report.contains("spectra of lte_rad from 2 file(s) up to 500.0 Hz")
+            && report.contains("marked: none"),
+        "{report}"
+    );
+    assert_eq!(png_size(&png), (1000, 600));
+
+    // A run's summary.json gives the window and the frequencies to mark.
+    std::fs::write(
+        dir.join("summary.json"),
+        r#"{"window_s": [0.5, 1.0], "characteristic_frequencies_hz": {"f_in": 5.0, "f_mesh1": 90.0}}"#,
+    )
+    .unwrap();
+    let out = spurdyn(
+        &[
+            &args[..],
+            &["--spectrum-scale", "linear", "--out", text(&png)],
+        ]
+        .concat(),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let report = common::stdout(&out);
+    assert!(
+        report.contains("up to 99.0 Hz") && report.contains("marked: f_in, f_mesh1"),
+        "{report}"
+    );
+    assert_eq!(png_size(&png), (1000, 600));
+}
+
+#[test]
+fn plot_sweep_overlays_the_cases_that_ran() {
+    let dir = temp_dir("sweep");
+    let sweep = dir.join("sweep");
+    let out = spurdyn(&[
+        "sweep",
+        "--static",
+        "--t-end",
+        "1.5",
+        "--param",
+        "pair1.normal_backlash_um",
+        "--values",
+        "10,-5,20",
+        "--quiet",
+        "--out",
+        text(&sweep),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    for (option, name) in [(None, "lte.png"), (Some("--spectrum"), "spec.png")] {
+        let png = dir.join(name);
+        let mut args = vec!["plot", "--sweep", text(&sweep), "--out", text(&png)];
+        args.extend(option);
+        let out = spurdyn(&args);
+        assert!(out.status.success(), "{}", stderr(&out));
+        let report = common::stdout(&out);
+        assert!(report.contains("from 2 file(s)"), "{report}");
+        assert!(
+            report.contains(
+                "curve: pair1.normal_backlash_um = 10\n  curve: pair1.normal_backlash_um = 20\n"
+            ),
+            "{report}"
+        );
+        assert!(
+            report.contains("skipped case-0001 (pair1.normal_backlash_um = -5): it failed:"),
+            "{report}"
+        );
+        assert_eq!(png_size(&png), (1000, 600), "{name}");
+    }
+}
+
+#[test]
+fn plot_names_the_bad_argument_of_a_sweep_or_a_spectrum() {
+    let dir = temp_dir("bad-sweep");
+    let out = dir.join("x.png");
+    let e = plot_error(&["--sweep", text(&dir), "--out", text(&out)]);
+    assert!(
+        e.contains(&format!("--sweep {}: no batch.json", dir.display())),
+        "{e}"
+    );
+    let missing = dir.join("missing");
+    let e = plot_error(&["--sweep", text(&missing), "--out", text(&out)]);
+    assert!(
+        e.contains("--sweep") && e.contains("no such directory"),
+        "{e}"
+    );
+    std::fs::write(dir.join("batch.json"), "{ not json").unwrap();
+    let e = plot_error(&["--sweep", text(&dir), "--out", text(&out)]);
+    assert!(e.contains("--sweep") && e.contains("batch.json"), "{e}");
+
+    let [a, _] = two_csv_files(&dir);
+    let e = plot_error(&[
+        "--sweep",
+        text(&dir),
+        "--csv",
+        text(&a),
+        "--out",
+        text(&out),
+    ]);
+    assert!(e.contains("--sweep") && e.contains("--csv"), "{e}");
+    let e = plot_error(&[
+        "--csv",
+        text(&a),
+        "--spectrum-scale",
+        "linear",
+        "--out",
+        text(&out),
+    ]);
+    assert!(e.contains("--spectrum"), "{e}");
+    let e = plot_error(&["--out", text(&out)]);
+    assert!(e.contains("--csv"), "{e}");
+    // Against a column that is not a uniform time, or with too few rows.
+    let e = plot_error(&[
+        "--spectrum",
+        "--csv",
+        text(&a),
+        "--x",
+        "lte_rad",
+        "--y",
+        "f1_n",
+        "--out",
+        text(&out),
+    ]);
+    assert!(
+        e.contains("--spectrum needs --x lte_rad") && e.contains("run1.csv"),
+        "{e}"
+    );
+    let short = dir.join("short.csv");
+    std::fs::write(&short, "t_s,lte_rad\n0,1e-5\n0.001,2e-5\n").unwrap();
+    let e = plot_error(&["--spectrum", "--csv", text(&short), "--out", text(&out)]);
+    assert!(
+        e.contains("--spectrum needs a column with at least 4 samples"),
+        "{e}"
+    );
+    assert!(e.contains("short.csv has 2"), "{e}");
+    let e = plot_error(&[
+        "--spectrum",
+        "--csv",
+        text(&a),
+        "--y",
+        "speed",
+        "--out",
+        text(&out),
+    ]);
+    assert!(e.contains("--y speed: no such column"), "{e}");
+}
