@@ -6,6 +6,7 @@
 
 mod batch;
 mod batch_charts;
+mod compare;
 mod figures;
 mod geometry;
 mod heat_map;
@@ -53,12 +54,14 @@ enum Command {
     Modes(modes::ModesArgs),
     /// The fully resolved parameters (JSON).
     Params(params::ParamsArgs),
-    /// Overlay a column of several runs' CSV files in one chart.
+    /// Overlay a column (or its spectrum) of several runs' CSV files or of a sweep's cases.
     Plot(plot_cmd::PlotArgs),
     /// Vary one scenario key (or a grid of two) over many runs, in parallel.
     Sweep(sweep::SweepArgs),
     /// Metrics over many gear sets with independently drawn error phases.
     Montecarlo(montecarlo::MonteCarloArgs),
+    /// Two scenarios over the same gear sets: paired differences with 95 % intervals.
+    Compare(compare::CompareArgs),
     /// Join the directories of a sharded sweep or Monte Carlo.
     Merge(merge::MergeArgs),
     /// Print a fully commented scenario (every key, unit and default) to start from.
@@ -108,6 +111,7 @@ fn main() -> ExitCode {
         Command::Plot(args) => plot_cmd::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Montecarlo(args) => montecarlo::run(args),
+        Command::Compare(args) => compare::run(args),
         Command::Merge(args) => merge::run(args),
         Command::Init(args) => init::init(args),
         Command::Scenarios => init::scenarios(),

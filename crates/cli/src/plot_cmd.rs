@@ -79,6 +79,31 @@ pub struct PlotArgs {
     out: PathBuf,
 }
 
+impl PlotArgs {
+    /// The LTE (or its spectrum) of the runs `csv` overlaid with `labels`,
+    /// as `spurdyn plot --csv ... --labels ... [--spectrum]` draws it.
+    pub fn overlay(
+        csv: Vec<PathBuf>,
+        labels: Vec<String>,
+        spectrum: bool,
+        title: String,
+        out: PathBuf,
+    ) -> Self {
+        Self {
+            csv,
+            sweep: None,
+            y: "lte_rad".into(),
+            x: "t_s".into(),
+            spectrum,
+            spectrum_scale: Scale::Log,
+            labels: Some(labels),
+            unit: None,
+            title: Some(title),
+            out,
+        }
+    }
+}
+
 /// Angle columns shown in arcsec unless `--unit rad`: transmission errors,
 /// small angles that specifications give in arcsec.
 const ARCSEC_COLUMNS: [&str; 1] = ["lte_rad"];
@@ -793,6 +818,7 @@ mod tests {
                 })
                 .collect(),
             metric: "lte_pp_rad".into(),
+            write: crate::run::Write::All,
             shard: None,
         };
         let execution = crate::batch::Execution {

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::spurdyn;
+use common::{spurdyn, stderr};
 
 use std::path::{Path, PathBuf};
 
@@ -412,4 +412,57 @@ fn ctrl_c_keeps_the_finished_rows_and_resume_completes_them() {
         read(&interrupted.join("sweep.csv")),
         read(&whole.join("sweep.csv"))
     );
+}
+
+/// `compare` of a scenario with itself is exactly zero and not significant;
+/// of the drive with its errors against the drive without them, `lower`
+/// with an interval that excludes zero.
+#[test]
+fn compare_pairs_two_scenarios_over_seeds() {
+    let root = std::env::temp_dir().join(format!("spurdyn-compare-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    std::fs::create_dir_all(&root).unwrap();
+    let perfect = root.join("perfect.toml");
+    let mut text = String::from("base = \"paper-baseline\"\n");
+    for g in 1..=4 {
+        text.push_str(&format!(
+            "[gear{g}]\nenable_profile_error = false\nenable_index_error = false\n"
+        ));
+    }
+    std::fs::write(&perfect, text).unwrap();
+    let compare = |b: &str, dir: &str| {
+        let out = root.join(dir);
+        let run = spurdyn(&[
+            "compare",
+            "--scenario",
+            "paper-baseline",
+            "--scenario",
+            b,
+            "--seeds",
+            "1:4",
+            "--integrator",
+            "fast",
+            "--t-end",
+            "1.5",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(run.status.success(), "{}", stderr(&run));
+        let json: serde_json::Value =
+            serde_json::from_slice(&read(&out.join("compare.json"))).unwrap();
+        assert!(out.join("compare.png").is_file() && out.join("compare.csv").is_file());
+        assert!(out.join("lte-seed-1.png").is_file() && out.join("spectrum-seed-1.png").is_file());
+        json["metrics"]["lte_pp_rad"].clone()
+    };
+    let same = compare("paper-baseline", "same");
+    assert_eq!(same["diff"], 0.0);
+    assert_eq!(same["ci95"], serde_json::json!([0.0, 0.0]));
+    assert_eq!(same["verdict"], "not significant");
+    assert_eq!(same["n"], 4);
+    let off = compare(perfect.to_str().unwrap(), "off");
+    assert_eq!(off["verdict"], "lower");
+    assert!(off["ci95"][1].as_f64().unwrap() < 0.0);
+    assert!(off["diff_pct"].as_f64().unwrap() < -50.0, "{off}");
+    let _ = std::fs::remove_dir_all(&root);
 }
