@@ -8,8 +8,10 @@
 //! - [`static_te`]: static (loaded and kinematic) transmission error;
 //! - [`modal`]: natural frequencies and mode shapes (diagonal mass, faer);
 //! - [`modes`]: the drive linearised at mean mesh stiffness, and its modes;
-//! - [`metrics`]: LTE peak-to-peak, RMS, spectrum peaks over the analysis window;
-//! - [`signal`]: peak-to-peak, RMS and amplitude spectra of the results;
+//! - [`metrics`]: LTE peak-to-peak, RMS, mean, fluctuations, amplitudes at the
+//!   characteristic frequencies, contact shares over the analysis window;
+//! - [`signal`]: peak-to-peak, RMS, peak prominences and amplitude spectra of
+//!   the results;
 //! - [`channels`]: the output quantities of a [`Sample`], declared once for the
 //!   CSV, the plots and the FMU outputs.
 

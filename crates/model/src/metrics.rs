@@ -1,17 +1,26 @@
-//! Metrics of a run over its analysis window: LTE peak-to-peak and RMS, the
-//! amplitude spectrum's values at the drive's characteristic frequencies, the
-//! largest mesh forces.
+//! Metrics of a run over its analysis window: LTE peak-to-peak, RMS, mean and
+//! number of fluctuations, the LTE's amplitudes at the drive's characteristic
+//! frequencies, the largest mesh forces and how the meshes spent the window
+//! (drive flank, separated, back flank). docs/model.md, "What a run's numbers
+//! mean", defines each.
 
 use std::collections::BTreeMap;
+use std::f64::consts::TAU;
 
 use serde::Serialize;
 
 use crate::params::{CharacteristicFrequencies, DriveParams};
-use crate::signal::{Peak, SignalError, amplitude_spectrum, peak_to_peak, rms};
+use crate::signal::{
+    SignalError, peak_prominences, peak_to_peak, rms, tone_amplitudes, unresolved,
+};
 use crate::simulation::Sample;
 
 /// Arcseconds per radian.
 pub const ARCSEC_PER_RAD: f64 = 180.0 * 3600.0 / std::f64::consts::PI;
+
+/// Prominence an LTE peak must exceed to count in
+/// [`Metrics::lte_fluctuations`] (arcsec).
+pub const FLUCTUATION_PROMINENCE_ARCSEC: f64 = 2.0;
 
 /// The metrics of one run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -22,17 +31,60 @@ pub struct Metrics {
     pub lte_pp_arcsec: f64,
     /// LTE RMS about its mean over the window (rad).
     pub lte_rms_rad: f64,
+    /// LTE mean over the window's samples (rad).
+    pub lte_mean_rad: f64,
+    /// Number of local maxima of the LTE over the window whose topographic
+    /// prominence ([`peak_prominences`]) exceeds
+    /// [`Metrics::fluctuation_prominence_arcsec`].
+    pub lte_fluctuations: u64,
+    /// The prominence threshold of [`Metrics::lte_fluctuations`] (arcsec).
+    pub fluctuation_prominence_arcsec: f64,
     /// Analysis window [start, end] (s).
     pub window_s: [f64; 2],
+    /// Output-shaft revolutions in the window: the motor angle's change over
+    /// it divided by 2 pi and the total ratio.
+    pub window_output_revolutions: f64,
     /// Characteristic frequencies at the window's mean input speed (Hz), by name.
     pub characteristic_frequencies_hz: BTreeMap<String, f64>,
-    /// LTE spectrum amplitudes at those frequencies (rad); frequencies within
-    /// two bins of zero are left out, the window being too short to resolve them.
+    /// LTE amplitude at every characteristic frequency, in the order of
+    /// [`CharacteristicFrequencies::named`], evaluated exactly at the
+    /// frequency ([`tone_amplitudes`]); see `unresolved_frequencies`.
     pub peaks: Vec<PeakRad>,
+    /// Names of the characteristic frequencies the window does not separate
+    /// ([`unresolved`]: within 2 bins of 0 Hz, of Nyquist or of another
+    /// named frequency); their amplitudes mix.
+    pub unresolved_frequencies: Vec<String>,
     /// Frequency resolution of the window's spectrum (Hz).
     pub spectrum_resolution_hz: f64,
     /// Largest |mesh force| of each pair over the window (N).
     pub max_abs_mesh_force_n: [f64; 2],
+    /// Fraction of the window's samples with pair 1 on its drive flank.
+    pub pair1_drive_flank: f64,
+    /// Fraction with pair 1 separated (in the backlash).
+    pub pair1_separated: f64,
+    /// Fraction with pair 1 on its back flank.
+    pub pair1_back_flank: f64,
+    /// Changes of pair 1's sampled contact state per second of window (a
+    /// lower bound: changes between samples are missed).
+    pub pair1_contact_changes_per_s: f64,
+    /// Fraction of the window's samples with pair 2 on its drive flank.
+    pub pair2_drive_flank: f64,
+    /// Fraction with pair 2 separated.
+    pub pair2_separated: f64,
+    /// Fraction with pair 2 on its back flank.
+    pub pair2_back_flank: f64,
+    /// Changes of pair 2's sampled contact state per second of window.
+    pub pair2_contact_changes_per_s: f64,
+}
+
+impl Metrics {
+    /// The amplitude at the named characteristic frequency (rad), if named.
+    pub fn peak(&self, name: &str) -> Option<f64> {
+        self.peaks
+            .iter()
+            .find(|p| p.name == name)
+            .map(|p| p.amplitude_rad)
+    }
 }
 
 /// A spectrum amplitude at a named frequency, in rad.
@@ -46,13 +98,33 @@ pub struct PeakRad {
     pub amplitude_rad: f64,
 }
 
-impl From<Peak> for PeakRad {
-    fn from(p: Peak) -> Self {
-        Self {
-            name: p.name,
-            frequency_hz: p.frequency_hz,
-            amplitude_rad: p.amplitude,
-        }
+/// How one pair spent a window: fractions of its samples in each contact
+/// state and sampled state changes per second.
+struct ContactShares {
+    drive_flank: f64,
+    separated: f64,
+    back_flank: f64,
+    changes_per_s: f64,
+}
+
+/// The [`ContactShares`] of the contact state `contact` over `w`, which
+/// lasts `duration` s (no changes per second for a zero duration).
+fn contact_shares(w: &[Sample], duration: f64, contact: fn(&Sample) -> i8) -> ContactShares {
+    let n = w.len() as f64;
+    let share = |state: i8| w.iter().filter(|s| contact(s) == state).count() as f64 / n;
+    let changes = w
+        .windows(2)
+        .filter(|p| contact(&p[0]) != contact(&p[1]))
+        .count() as f64;
+    ContactShares {
+        drive_flank: share(1),
+        separated: share(0),
+        back_flank: share(-1),
+        changes_per_s: if duration > 0.0 {
+            changes / duration
+        } else {
+            0.0
+        },
     }
 }
 
@@ -74,11 +146,15 @@ pub fn metrics(
     let w = window(samples, start, end);
     let lte: Vec<f64> = w.iter().map(|s| s.lte_rad).collect();
     let pp = peak_to_peak(&lte)?;
-    let spectrum = amplitude_spectrum(&lte, rate)?;
+    let threshold_rad = FLUCTUATION_PROMINENCE_ARCSEC / ARCSEC_PER_RAD;
+    let fluctuations = peak_prominences(&lte)?
+        .into_iter()
+        .filter(|p| *p > threshold_rad)
+        .count();
     let span = w.last().map_or(0.0, |l| l.theta0_rad) - w.first().map_or(0.0, |f| f.theta0_rad);
     let duration = w.last().map_or(0.0, |l| l.t_s) - w.first().map_or(0.0, |f| f.t_s);
     let f_in = if duration > 0.0 {
-        span / duration / std::f64::consts::TAU
+        span / duration / TAU
     } else {
         0.0
     };
@@ -93,24 +169,257 @@ pub fn metrics(
         ],
     );
     let named = frequencies.named();
-    let resolvable: Vec<(String, f64)> = named
-        .iter()
-        .filter(|(_, f)| *f >= 2.0 * spectrum.resolution_hz)
-        .cloned()
-        .collect();
+    let named_hz: Vec<f64> = named.iter().map(|(_, f)| *f).collect();
+    let amplitudes = tone_amplitudes(&lte, rate, &named_hz)?;
+    let mixed = unresolved(&named_hz, lte.len(), rate);
     let max_force = |f: fn(&Sample) -> f64| w.iter().map(|s| f(s).abs()).fold(0.0, f64::max);
+    let [pair1, pair2] = [
+        contact_shares(w, duration, |s| s.contact1),
+        contact_shares(w, duration, |s| s.contact2),
+    ];
     Ok(Metrics {
         lte_pp_rad: pp,
         lte_pp_arcsec: pp * ARCSEC_PER_RAD,
         lte_rms_rad: rms(&lte)?,
+        lte_mean_rad: lte.iter().sum::<f64>() / lte.len() as f64,
+        lte_fluctuations: fluctuations as u64,
+        fluctuation_prominence_arcsec: FLUCTUATION_PROMINENCE_ARCSEC,
         window_s: [start, end],
+        window_output_revolutions: span / (TAU * params.ratios[2]),
         characteristic_frequencies_hz: named.iter().cloned().collect(),
-        peaks: spectrum
-            .peaks(&resolvable)
-            .into_iter()
-            .map(PeakRad::from)
+        unresolved_frequencies: named
+            .iter()
+            .zip(&mixed)
+            .filter(|(_, m)| **m)
+            .map(|((name, _), _)| name.clone())
             .collect(),
-        spectrum_resolution_hz: spectrum.resolution_hz,
+        peaks: named
+            .into_iter()
+            .zip(amplitudes)
+            .map(|((name, frequency_hz), amplitude_rad)| PeakRad {
+                name,
+                frequency_hz,
+                amplitude_rad,
+            })
+            .collect(),
+        // The bin spacing of the window's FFT spectrum (amplitude_spectrum).
+        spectrum_resolution_hz: rate / lte.len() as f64,
         max_abs_mesh_force_n: [max_force(|s| s.f1_n), max_force(|s| s.f2_n)],
+        pair1_drive_flank: pair1.drive_flank,
+        pair1_separated: pair1.separated,
+        pair1_back_flank: pair1.back_flank,
+        pair1_contact_changes_per_s: pair1.changes_per_s,
+        pair2_drive_flank: pair2.drive_flank,
+        pair2_separated: pair2.separated,
+        pair2_back_flank: pair2.back_flank,
+        pair2_contact_changes_per_s: pair2.changes_per_s,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use spurdyn_scenario::Scenario;
+    use std::f64::consts::PI;
+
+    fn paper() -> DriveParams {
+        DriveParams::new(
+            Scenario::preset("paper-baseline")
+                .and_then(|s| s.resolve())
+                .unwrap(),
+        )
+    }
+
+    /// Samples at 1 kHz for t = 0 ..= t_end, the motor turning at 1 rev/s
+    /// (the preset's speed), with the given LTE and contact states.
+    fn samples(
+        t_end: f64,
+        lte: impl Fn(f64) -> f64,
+        contacts: impl Fn(usize) -> (i8, i8),
+    ) -> Vec<Sample> {
+        let n = (t_end * 1000.0).round() as usize;
+        (0..=n)
+            .map(|k| {
+                let t = k as f64 / 1000.0;
+                let (contact1, contact2) = contacts(k);
+                Sample {
+                    t_s: t,
+                    theta0_rad: TAU * t,
+                    theta5_rad: 0.0,
+                    omega0_rad_s: TAU,
+                    omega5_rad_s: 0.0,
+                    lte_rad: lte(t),
+                    te1_m: 0.0,
+                    te2_m: 0.0,
+                    f1_n: 0.0,
+                    f2_n: 0.0,
+                    k1_n_per_m: 0.0,
+                    k2_n_per_m: 0.0,
+                    e1_m: 0.0,
+                    e2_m: 0.0,
+                    contact1,
+                    contact2,
+                    m0_nm: 0.0,
+                    m5_nm: 0.0,
+                }
+            })
+            .collect()
+    }
+
+    /// Total ratio from the tooth counts, independently of `params.ratios`.
+    fn total_ratio(p: &DriveParams) -> f64 {
+        let g = &p.geometry.pairs;
+        f64::from(g[0].wheel.teeth) / f64::from(g[0].pinion.teeth) * f64::from(g[1].wheel.teeth)
+            / f64::from(g[1].pinion.teeth)
+    }
+
+    #[test]
+    fn mean_contacts_and_window_of_a_short_hand_made_record() {
+        let p = paper();
+        // 11 samples, t = 0 ..= 10 ms; the LTE a ramp 1e-5 + 2e-6 k.
+        let pattern1 = [1, 1, 0, 0, 0, -1, 1, 1, 1, 1, 1];
+        let s = samples(
+            0.01,
+            |t| 1e-5 + 2e-6 * (t * 1000.0).round(),
+            |k| (pattern1[k], 1),
+        );
+        let m = metrics(&p, &s, 0.0, 0.01, 1000.0).unwrap();
+        // Mean of 1e-5 + 2e-6 k over k = 0..=10: 1e-5 + 2e-6 * 5.
+        assert!((m.lte_mean_rad - 2e-5).abs() < 1e-20, "{}", m.lte_mean_rad);
+        // 7 drive, 3 separated, 1 back of 11; changes 1-0, 0-(-1), (-1)-1
+        // in 10 ms.
+        assert_eq!(
+            [m.pair1_drive_flank, m.pair1_separated, m.pair1_back_flank],
+            [7.0 / 11.0, 3.0 / 11.0, 1.0 / 11.0]
+        );
+        assert!((m.pair1_contact_changes_per_s - 300.0).abs() < 1e-9);
+        assert_eq!(
+            [m.pair2_drive_flank, m.pair2_separated, m.pair2_back_flank],
+            [1.0, 0.0, 0.0]
+        );
+        assert_eq!(m.pair2_contact_changes_per_s, 0.0);
+        // A monotonic LTE has no maxima.
+        assert_eq!(m.lte_fluctuations, 0);
+        assert_eq!(m.fluctuation_prominence_arcsec, 2.0);
+        // 10 ms at 1 rev/s through the ratio (100 for the paper's teeth).
+        assert_eq!(total_ratio(&p), 100.0);
+        assert!((m.window_output_revolutions - 0.01 / 100.0).abs() < 1e-15);
+        // Every characteristic frequency is listed; an 11 ms record's two
+        // bins are 182 Hz, above all of them: none is resolved.
+        assert_eq!(m.peaks.len(), 10);
+        assert_eq!(m.unresolved_frequencies.len(), 10);
+    }
+
+    #[test]
+    fn fluctuations_count_the_periods_of_a_sine() {
+        let p = paper();
+        let arcsec = 1.0 / ARCSEC_PER_RAD;
+        // A 3 Hz sine from phase 0 over the 9 s window [1, 10]: 27 crests.
+        // At 5 arcsec every crest counts (the first one's left base is the
+        // window's first sample, 0, so its prominence is A = 5 > 2; the
+        // others have 2A). At 1.5 arcsec only the first misses (1.5 < 2 <
+        // 3); at 0.9 arcsec none counts (1.8 < 2).
+        for (a, count) in [(5.0, 27), (1.5, 26), (0.9, 0)] {
+            let s = samples(
+                10.0,
+                |t| 1e-4 + a * arcsec * (2.0 * PI * 3.0 * (t - 1.0)).sin(),
+                |_| (1, 1),
+            );
+            let m = metrics(&p, &s, 1.0, 10.0, 1000.0).unwrap();
+            assert_eq!(m.lte_fluctuations, count, "A = {a} arcsec");
+        }
+    }
+
+    /// A sum of sines of amplitude `amplitude(j)` at the paper drive's
+    /// named frequencies, phases fixed but unrelated, over [0, t_end].
+    fn named_sines(p: &DriveParams, t_end: f64, amplitude: fn(usize) -> f64) -> Vec<Sample> {
+        let named = p.characteristic_frequencies_hz.named();
+        samples(
+            t_end,
+            |t| {
+                named
+                    .iter()
+                    .enumerate()
+                    .map(|(j, (_, f))| {
+                        amplitude(j) * (2.0 * PI * f * t + 0.7 * j as f64 + 0.3).sin()
+                    })
+                    .sum::<f64>()
+            },
+            |_| (1, 1),
+        )
+    }
+
+    #[test]
+    fn named_amplitudes_of_a_sum_of_sines_over_100_s() {
+        // T = 100 s resolves 0.02 Hz: only f_out (0.01 Hz) is within two
+        // bins of 0 Hz. The closest pairs otherwise are ~20 bins apart, where
+        // the Hann side lobes carry < 1/(pi 20 399) = 4e-5 of a neighbour.
+        let p = paper();
+        let amplitude = |j: usize| 1e-5 * (1.0 + 0.1 * j as f64);
+        let s = named_sines(&p, 100.0, amplitude);
+        let m = metrics(&p, &s, 0.0, 100.0, 1000.0).unwrap();
+        assert_eq!(m.unresolved_frequencies, ["f_out"]);
+        for (j, peak) in m.peaks.iter().enumerate() {
+            let (name, f) = &p.characteristic_frequencies_hz.named()[j];
+            assert_eq!(&peak.name, name);
+            assert!((peak.frequency_hz - f).abs() < 1e-12 * f);
+            if name != "f_out" {
+                let r = (peak.amplitude_rad - amplitude(j)).abs() / amplitude(j);
+                assert!(
+                    r < 1e-3,
+                    "{name}: {} vs {}",
+                    peak.amplitude_rad,
+                    amplitude(j)
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn named_amplitudes_over_the_paper_window_within_the_side_lobe_bound() {
+        // The paper's 9 s window (9001 samples): 2 bins = 0.222 Hz, so f_mid
+        // (0.2 Hz from 0) and 2f_mid (0.2 Hz from f_mid) and f_out are
+        // unresolved. A resolved one reads its amplitude to within what the
+        // other tones and all images (-f) put there through the side lobes,
+        // sum A_j / (pi d (d^2 - 1)) over their distances d in bins (>= 2),
+        // plus 1e-3 of that for the finite-n kernel and the detrend.
+        let p = paper();
+        let amplitude = |_| 1e-5;
+        let s = named_sines(&p, 10.0, amplitude);
+        let m = metrics(&p, &s, 1.0, 10.0, 1000.0).unwrap();
+        assert_eq!(m.unresolved_frequencies, ["f_mid", "2f_mid", "f_out"]);
+        let t = 9001.0 / 1000.0;
+        assert!((m.spectrum_resolution_hz - 1.0 / t).abs() < 1e-15);
+        let named = p.characteristic_frequencies_hz.named();
+        let side_lobe = |d: f64| 1.0 / (PI * d * (d * d - 1.0));
+        for (i, peak) in m.peaks.iter().enumerate() {
+            if m.unresolved_frequencies.contains(&peak.name) {
+                continue;
+            }
+            let f = named[i].1;
+            let bound: f64 = named
+                .iter()
+                .enumerate()
+                .map(|(j, (_, g))| {
+                    let image = side_lobe((f + g) * t);
+                    let other = if j == i {
+                        0.0
+                    } else {
+                        side_lobe((f - g).abs() * t)
+                    };
+                    amplitude(j) * (image + other)
+                })
+                .sum();
+            let error = (peak.amplitude_rad - amplitude(i)).abs();
+            assert!(
+                error <= 1.001 * bound,
+                "{}: error {error:e}, bound {bound:e}",
+                peak.name
+            );
+            // The mesh orders are far from everything: 1e-3 holds there.
+            if peak.name.contains("mesh") {
+                assert!(error < 1e-3 * amplitude(i), "{}", peak.name);
+            }
+        }
+    }
 }

@@ -102,23 +102,36 @@ impl CharacteristicFrequencies {
         }
     }
 
+    /// The names of [`CharacteristicFrequencies::named`], in its order.
+    pub fn names() -> impl Iterator<Item = &'static str> {
+        NAMED_FREQUENCIES.iter().map(|(name, _)| *name)
+    }
+
     /// Names and frequencies, the mesh frequencies with harmonics 2 and 3.
     pub fn named(&self) -> Vec<(String, f64)> {
-        let mut out = vec![
-            ("f_in".to_string(), self.f_in),
-            ("f_mid".to_string(), self.f_mid),
-            ("2f_mid".to_string(), self.f_mid_2x),
-            ("f_out".to_string(), self.f_out),
-        ];
-        for (name, f) in [("f_mesh1", self.f_mesh1), ("f_mesh2", self.f_mesh2)] {
-            out.push((name.to_string(), f));
-            for h in 2..=3 {
-                out.push((format!("{h}{name}"), f * f64::from(h)));
-            }
-        }
-        out
+        NAMED_FREQUENCIES
+            .iter()
+            .map(|(name, f)| (name.to_string(), f(self)))
+            .collect()
     }
 }
+
+/// How a named frequency is read from [`CharacteristicFrequencies`].
+type Frequency = fn(&CharacteristicFrequencies) -> f64;
+
+/// The named frequencies: name and how it is read.
+const NAMED_FREQUENCIES: [(&str, Frequency); 10] = [
+    ("f_in", |c| c.f_in),
+    ("f_mid", |c| c.f_mid),
+    ("2f_mid", |c| c.f_mid_2x),
+    ("f_out", |c| c.f_out),
+    ("f_mesh1", |c| c.f_mesh1),
+    ("2f_mesh1", |c| c.f_mesh1 * 2.0),
+    ("3f_mesh1", |c| c.f_mesh1 * 3.0),
+    ("f_mesh2", |c| c.f_mesh2),
+    ("2f_mesh2", |c| c.f_mesh2 * 2.0),
+    ("3f_mesh2", |c| c.f_mesh2 * 3.0),
+];
 
 /// Everything the equations of motion need, resolved and in SI units.
 #[derive(Debug, Clone, Serialize)]

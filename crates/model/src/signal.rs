@@ -4,9 +4,10 @@
 //! A gear-dynamics run produces, for example, the load transmission error in
 //! rad sampled at 1 kHz for 9 s. Comparing designs or validating against test
 //! rigs needs a few scalar and spectral figures of that record: its
-//! peak-to-peak value, its RMS fluctuation, and the amplitudes at the
-//! characteristic frequencies (shaft rotation, mesh frequency and their
-//! harmonics). This module computes them without knowing anything about gears:
+//! peak-to-peak value, its RMS fluctuation, the prominence of its peaks, and
+//! the amplitudes at the characteristic frequencies (shaft rotation, mesh
+//! frequency and their harmonics: [`amplitude_spectrum`] for the whole
+//! spectrum, [`tone_amplitudes`] exactly at given frequencies). This module computes them without knowing anything about gears:
 //! callers pass the samples, the sample rate in Hz and the frequencies of
 //! interest in Hz.
 //!
@@ -75,6 +76,13 @@ pub enum SignalError {
         value: f64,
         /// Highest accepted frequency (Hz): the spectrum's last bin.
         max_hz: f64,
+    },
+    /// A frequency at which [`tone_amplitudes`] evaluates the record is NaN,
+    /// infinite or negative.
+    #[error("`frequencies_hz` holds {value} Hz; every frequency must be finite and >= 0 Hz")]
+    InvalidFrequency {
+        /// The rejected frequency (Hz).
+        value: f64,
     },
     /// The result is larger than the largest finite `f64`; the samples are
     /// too large in magnitude (rescale them, e.g. change units).
@@ -259,11 +267,36 @@ fn hann_periodic(n: usize) -> impl Iterator<Item = f64> {
     (0..n).map(move |k| 0.5 - 0.5 * (2.0 * PI * k as f64 / nf).cos())
 }
 
+/// Checks a record for a spectrum (at least 4 finite samples, a finite
+/// positive sample rate) and returns its bin spacing `sample_rate_hz / n`.
+fn check_record(x: &[f64], sample_rate_hz: f64) -> Result<f64, SignalError> {
+    check_samples(x, MIN_SPECTRUM_LEN)?;
+    let resolution_hz = sample_rate_hz / x.len() as f64;
+    if !(sample_rate_hz.is_finite() && sample_rate_hz > 0.0 && resolution_hz > 0.0) {
+        return Err(SignalError::SampleRate {
+            value: sample_rate_hz,
+        });
+    }
+    Ok(resolution_hz)
+}
+
+/// The detrended record times the periodic Hann window, in units of the
+/// returned scale (the largest |x|), as every spectrum here transforms it.
+fn windowed_scaled(x: &[f64]) -> (Vec<f64>, f64) {
+    let (residual, scale) = detrend_scaled(x);
+    let windowed = residual
+        .iter()
+        .zip(hann_periodic(x.len()))
+        .map(|(r, w)| r * w)
+        .collect();
+    (windowed, scale)
+}
+
 /// Single-sided amplitude spectrum of one analysis window.
 ///
 /// Kept as plain vectors so that it can be plotted or serialized into a
 /// report directly, and queried at the characteristic frequencies with
-/// [`Spectrum::amplitude_at`] and [`Spectrum::peaks`].
+/// [`Spectrum::amplitude_at`].
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Spectrum {
     /// Bin frequencies (Hz), 0 .. Nyquist, spacing sample_rate / n.
@@ -278,20 +311,6 @@ pub struct Spectrum {
     /// Bin spacing (Hz): the sample rate divided by the number of samples,
     /// i.e. the reciprocal of the window duration.
     pub resolution_hz: f64,
-}
-
-/// The amplitude of the spectrum near one named characteristic frequency.
-///
-/// Pairs the caller's label (e.g. `"mesh 2x"`) with the number so reports can
-/// list orders without re-deriving which frequency was which.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct Peak {
-    /// The caller's label for this frequency, copied unchanged.
-    pub name: String,
-    /// The requested frequency (Hz), not the bin where the maximum was found.
-    pub frequency_hz: f64,
-    /// Amplitude read by [`Spectrum::amplitude_at`], in the signal's unit.
-    pub amplitude: f64,
 }
 
 /// Linear detrend, periodic Hann window, real FFT, single-sided amplitude
@@ -326,23 +345,12 @@ pub struct Peak {
 /// [`SignalError::SampleRate`] unless `sample_rate_hz` is finite and > 0,
 /// [`SignalError::Overflow`] if an amplitude exceeds `f64::MAX`.
 pub fn amplitude_spectrum(x: &[f64], sample_rate_hz: f64) -> Result<Spectrum, SignalError> {
-    check_samples(x, MIN_SPECTRUM_LEN)?;
+    let resolution_hz = check_record(x, sample_rate_hz)?;
     let n = x.len();
-    let resolution_hz = sample_rate_hz / n as f64;
-    if !(sample_rate_hz.is_finite() && sample_rate_hz > 0.0 && resolution_hz > 0.0) {
-        return Err(SignalError::SampleRate {
-            value: sample_rate_hz,
-        });
-    }
 
     // FFT in scaled units (samples / max |x|) so nothing overflows; scale back
     // at the end.
-    let (residual, scale) = detrend_scaled(x);
-    let mut windowed: Vec<f64> = residual
-        .iter()
-        .zip(hann_periodic(n))
-        .map(|(r, w)| r * w)
-        .collect();
+    let (mut windowed, scale) = windowed_scaled(x);
 
     let mut planner = RealFftPlanner::<f64>::new();
     let fft = planner.plan_fft_forward(n);
@@ -454,28 +462,173 @@ impl Spectrum {
             }),
         }
     }
+}
 
-    /// One Peak per (name, frequency) pair, skipping (not failing on)
-    /// frequencies above Nyquist.
-    ///
-    /// A list of shaft and mesh harmonics is usually generated up to some
-    /// order without regard to the sample rate; the orders the record cannot
-    /// resolve are simply left out, in input order otherwise. Any pair that
-    /// [`Spectrum::amplitude_at`] rejects (above the last bin, negative, NaN,
-    /// or an edited, inconsistent spectrum) is skipped the same way, since
-    /// this method has no error channel.
-    pub fn peaks(&self, named: &[(String, f64)]) -> Vec<Peak> {
-        named
-            .iter()
-            .filter_map(|(name, frequency_hz)| {
-                self.amplitude_at(*frequency_hz).ok().map(|amplitude| Peak {
-                    name: name.clone(),
-                    frequency_hz: *frequency_hz,
-                    amplitude,
-                })
-            })
-            .collect()
+/// Separation, in bins of the record (`1 / T`, `T = n / sample_rate_hz`),
+/// below which [`unresolved`] reports two tones as mixed: the periodic Hann
+/// window's transform first vanishes two bins from its centre, so closer
+/// tones share main lobes. Farther apart a tone of amplitude `A` adds at most
+/// `A / (pi d (d^2 - 1))` at `d` bins (the kernel's side lobes, large-`n`
+/// limit): 5.3 % at 2 bins, 1.1 % at 3, 0.1 % at 6.8.
+pub const HANN_RESOLUTION_BINS: f64 = 2.0;
+
+/// Single-sided amplitude of `x` at each of `frequencies_hz`, evaluated
+/// exactly there rather than at the nearest bins.
+///
+/// The record is prepared as for [`amplitude_spectrum`] (linear detrend,
+/// periodic Hann window) and its discrete-time Fourier transform is summed
+/// directly at each frequency `f`:
+///
+/// `a(f) = 2 |sum_k y[k] exp(-2 pi i f k / sample_rate_hz)| / (n / 2)`,
+/// `y = detrend(x) * w`.
+///
+/// This is what the spectrum of the record zero-padded without limit would
+/// show at `f`, with the spectrum's normalisation: at an interior bin
+/// frequency it equals [`amplitude_spectrum`]'s bin. Because `sum(w) = n / 2`
+/// exactly, a sine of amplitude `A` at `f` reads `A` wherever `f` lies
+/// between bins (no scalloping loss), up to what leaks in from its own images
+/// at `-f` and `sample_rate_hz - f` and from other components; see
+/// [`HANN_RESOLUTION_BINS`] and [`unresolved`] for when that matters. Above
+/// the Nyquist frequency the value is that of the alias.
+///
+/// Cost: `n` sine-cosine evaluations per frequency, meant for a handful of
+/// named frequencies (a full spectrum is [`amplitude_spectrum`]'s FFT).
+///
+/// # Errors
+/// [`SignalError::TooShort`] for fewer than 4 samples,
+/// [`SignalError::NonFinite`] for a NaN or infinite sample,
+/// [`SignalError::SampleRate`] unless `sample_rate_hz` is finite and > 0,
+/// [`SignalError::InvalidFrequency`] for a NaN, infinite or negative
+/// frequency, [`SignalError::Overflow`] if an amplitude exceeds `f64::MAX`.
+pub fn tone_amplitudes(
+    x: &[f64],
+    sample_rate_hz: f64,
+    frequencies_hz: &[f64],
+) -> Result<Vec<f64>, SignalError> {
+    check_record(x, sample_rate_hz)?;
+    if let Some(&value) = frequencies_hz
+        .iter()
+        .find(|f| !(f.is_finite() && **f >= 0.0))
+    {
+        return Err(SignalError::InvalidFrequency { value });
     }
+    let (windowed, scale) = windowed_scaled(x);
+    let coherent_sum = 0.5 * x.len() as f64;
+    frequencies_hz
+        .iter()
+        .map(|f| {
+            let cycles_per_sample = f / sample_rate_hz;
+            let (re, im) = windowed
+                .iter()
+                .enumerate()
+                .fold((0.0, 0.0), |(re, im), (k, y)| {
+                    let (sin, cos) = (2.0 * PI * cycles_per_sample * k as f64).sin_cos();
+                    (re + y * cos, im - y * sin)
+                });
+            let amplitude = 2.0 * re.hypot(im) / coherent_sum * scale;
+            if amplitude.is_finite() {
+                Ok(amplitude)
+            } else {
+                Err(SignalError::Overflow {
+                    argument: "x",
+                    quantity: "spectral amplitude",
+                })
+            }
+        })
+        .collect()
+}
+
+/// Which of `frequencies_hz` a Hann-windowed record of `len` samples at
+/// `sample_rate_hz` does not separate: those less than
+/// [`HANN_RESOLUTION_BINS`]` / T` (`T = len / sample_rate_hz`) from 0 Hz, from
+/// the Nyquist frequency (or above it), or from another of the frequencies.
+/// Their [`tone_amplitudes`] mix with the tone's image at `-f` (and the
+/// detrend's residue), its alias at `sample_rate_hz - f`, or the other tone.
+/// One flag per frequency, in order; a frequency listed twice is unresolved.
+pub fn unresolved(frequencies_hz: &[f64], len: usize, sample_rate_hz: f64) -> Vec<bool> {
+    let separation = HANN_RESOLUTION_BINS * sample_rate_hz / len as f64;
+    let nyquist = sample_rate_hz / 2.0;
+    frequencies_hz
+        .iter()
+        .enumerate()
+        .map(|(i, &f)| {
+            f < separation
+                || nyquist - f < separation
+                || frequencies_hz
+                    .iter()
+                    .enumerate()
+                    .any(|(j, &g)| j != i && (f - g).abs() < separation)
+        })
+        .collect()
+}
+
+/// For each sample of `x`, in order, the lowest sample strictly between it
+/// and the nearest earlier sample that is strictly higher than it, or the
+/// record's start if none is; infinity where nothing lies between (the
+/// previous sample is higher, or it is the first sample).
+///
+/// One pass with a stack of (value, lowest sample of its segment): the
+/// segments partition the samples seen so far, each ending at its entry and
+/// starting after the entry below it, and the values strictly decrease
+/// towards the top. Each sample is pushed and popped once: O(n).
+fn left_bases(x: impl Iterator<Item = f64>) -> Vec<f64> {
+    let mut stack: Vec<(f64, f64)> = Vec::new();
+    x.map(|v| {
+        let mut lowest = f64::INFINITY;
+        while let Some(&(top, segment_lowest)) = stack.last()
+            && top <= v
+        {
+            lowest = lowest.min(segment_lowest);
+            stack.pop();
+        }
+        stack.push((v, lowest.min(v)));
+        lowest
+    })
+    .collect()
+}
+
+/// The topographic prominence of every local maximum of `x`, in order.
+///
+/// A local maximum is a sample higher than both neighbours, or a run of
+/// equal samples (a plateau, counted once) higher than the samples on either
+/// side of it; the first and last samples are not maxima. On each side its
+/// base is the lowest sample between it and the nearest strictly higher
+/// sample on that side, or the record's end if there is none; its
+/// prominence is its height above the higher of its two bases (the
+/// definition of `scipy.signal.peak_prominences`). O(n): one pass each way
+/// finds every sample's bases.
+///
+/// # Errors
+/// [`SignalError::TooShort`] for an empty slice, [`SignalError::NonFinite`]
+/// for a NaN or infinite sample, [`SignalError::Overflow`] if a prominence
+/// exceeds `f64::MAX`.
+pub fn peak_prominences(x: &[f64]) -> Result<Vec<f64>, SignalError> {
+    check_samples(x, 1)?;
+    let left = left_bases(x.iter().copied());
+    let mut right = left_bases(x.iter().rev().copied());
+    right.reverse();
+    let mut out = Vec::new();
+    let mut i = 1;
+    while i + 1 < x.len() {
+        // The plateau starting at i, if x rises into it.
+        let mut end = i;
+        while end + 1 < x.len() && x[end + 1] == x[i] {
+            end += 1;
+        }
+        if x[i - 1] < x[i] && end + 1 < x.len() && x[end + 1] < x[i] {
+            // Both bases are finite: a lower sample lies on either side.
+            let prominence = x[i] - left[i].max(right[i]);
+            if !prominence.is_finite() {
+                return Err(SignalError::Overflow {
+                    argument: "x",
+                    quantity: "peak prominence",
+                });
+            }
+            out.push(prominence);
+        }
+        i = end + 1;
+    }
+    Ok(out)
 }
 
 #[cfg(test)]
@@ -752,7 +905,7 @@ mod tests {
     }
 
     #[test]
-    fn two_tones_both_recovered_and_named_peaks() {
+    fn two_tones_both_recovered() {
         let (fs, n) = (1000.0, 9000usize);
         let (a1, f1, a2, f2) = (1e-4, 50.0, 3e-5, 137.0);
         let x: Vec<f64> = sine(n, fs, f1, a1)
@@ -766,18 +919,11 @@ mod tests {
         // Halfway between them nothing is there.
         assert!(s.amplitude_at(93.5).unwrap() < 1e-9 * a2);
 
-        let named = vec![
-            ("shaft".to_string(), f1),
-            ("too high".to_string(), 600.0),
-            ("mesh".to_string(), f2),
-        ];
-        let peaks = s.peaks(&named);
-        assert_eq!(peaks.len(), 2);
-        assert_eq!(peaks[0].name, "shaft");
-        assert_eq!(peaks[0].frequency_hz, f1);
-        assert!(rel(peaks[0].amplitude, a1) < 1e-9);
-        assert_eq!(peaks[1].name, "mesh");
-        assert!(rel(peaks[1].amplitude, a2) < 1e-9);
+        // Evaluated exactly at each tone, the same; at a bin between them
+        // (93 Hz, bin 837) on-bin tones leave nothing.
+        let exact = tone_amplitudes(&x, fs, &[f1, f2, 93.0]).unwrap();
+        assert!(rel(exact[0], a1) < 1e-9 && rel(exact[1], a2) < 1e-9);
+        assert!(exact[2] < 1e-9 * a2);
     }
 
     #[test]
@@ -863,6 +1009,229 @@ mod tests {
             matches!(err, SignalError::Overflow { argument: "x", .. }),
             "{err:?}"
         );
+    }
+
+    // ---- tone_amplitudes and unresolved --------------------------------
+
+    #[test]
+    fn tone_amplitudes_equal_the_fft_bins_on_bin_frequencies() {
+        // The direct sum and realfft agree at every interior bin to rounding
+        // (1e-12 of the largest amplitude: both sum 1000 terms of size ~1).
+        for n in [1000usize, 999] {
+            let x = noise(n, 11 + n as u64);
+            let fs = 1000.0;
+            let s = amplitude_spectrum(&x, fs).unwrap();
+            let interior: Vec<f64> = s.frequencies_hz[1..s.frequencies_hz.len() - 1].to_vec();
+            let exact = tone_amplitudes(&x, fs, &interior).unwrap();
+            let largest = s.amplitudes.iter().copied().fold(0.0, f64::max);
+            for (k, (e, b)) in exact.iter().zip(&s.amplitudes[1..]).enumerate() {
+                assert!(
+                    (e - b).abs() < 1e-12 * largest,
+                    "n {n} bin {}: {e} vs {b}",
+                    k + 1
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn tone_amplitudes_read_an_off_bin_sine_without_scalloping() {
+        // 9 s at 1 kHz, a tone swept across one bin near 50 Hz. The Hann sum
+        // is exactly n / 2 at any frequency, so the reading is A up to the
+        // image at -f (900 bins away: < 1e-9 A) and the straight line the
+        // detrend takes from a sine of non-whole periods (its windowed
+        // transform 450 bins out: measured below 3e-10 A).
+        let (fs, n, a) = (1000.0, 9000usize, 1e-4);
+        let res = fs / n as f64;
+        for i in 0..=10 {
+            let f = (450.0 + i as f64 / 10.0) * res;
+            let x: Vec<f64> = sine(n, fs, f, a).iter().map(|v| v + 3e-3).collect();
+            let read = tone_amplitudes(&x, fs, &[f]).unwrap()[0];
+            assert!(rel(read, a) < 1e-8, "{i}/10 bin off: {read}");
+            // The FFT's reading scallops by up to 0.849 at half a bin.
+            if i == 5 {
+                let binned = amplitude_spectrum(&x, fs).unwrap().amplitude_at(f).unwrap();
+                assert!(rel(binned, a * hann_kernel(0.5)) < 1e-4, "{binned}");
+            }
+        }
+    }
+
+    #[test]
+    fn tone_amplitudes_reject_bad_frequencies_and_records() {
+        let x = noise(64, 5);
+        for f in [-1.0, f64::NAN, f64::INFINITY] {
+            let err = tone_amplitudes(&x, 64.0, &[1.0, f]).unwrap_err();
+            assert!(
+                matches!(err, SignalError::InvalidFrequency { .. }),
+                "{f}: {err:?}"
+            );
+            assert!(err.to_string().contains("`frequencies_hz`"));
+        }
+        assert!(matches!(
+            tone_amplitudes(&x[..3], 64.0, &[1.0]),
+            Err(SignalError::TooShort { min: 4, .. })
+        ));
+        assert!(matches!(
+            tone_amplitudes(&x, 0.0, &[1.0]),
+            Err(SignalError::SampleRate { .. })
+        ));
+        // Above Nyquist: the alias, finite.
+        let alias = tone_amplitudes(&x, 64.0, &[40.0, 24.0]).unwrap();
+        assert!(rel(alias[0], alias[1]) < 1e-9, "{alias:?}");
+    }
+
+    #[test]
+    fn unresolved_flags_what_lies_within_two_bins() {
+        // 1000 samples at 1 kHz: T = 1 s, resolution 2 Hz, Nyquist 500 Hz.
+        let f = [1.9, 10.0, 11.5, 20.0, 22.0, 498.5, 600.0, 30.0, 30.0, 40.0];
+        let flags = unresolved(&f, 1000, 1000.0);
+        // 1.9 near 0; 10 and 11.5 1.5 apart; 20 and 22 exactly 2 apart (not
+        // below); 498.5 near Nyquist; 600 above it; 30 twice; 40 alone.
+        assert_eq!(
+            flags,
+            [
+                true, true, true, false, false, true, true, true, true, false
+            ]
+        );
+        // Exactly 2 bins from 0 Hz and from Nyquist is resolved.
+        assert_eq!(unresolved(&[2.0, 498.0], 1000, 1000.0), [false, false]);
+        // A 4 s record resolves 10 and 11.5 (0.5 Hz resolution).
+        assert_eq!(unresolved(&[10.0, 11.5], 4000, 1000.0), [false, false]);
+    }
+
+    #[test]
+    fn hann_side_lobe_bound_of_the_resolution_rule() {
+        // Two equal tones d bins apart (d >= 2): the reading at one is off
+        // by at most the other's kernel bound 1 / (pi d (d^2 - 1)), plus
+        // 1e-4 relative for the image and detrend terms at 20 bins.
+        let (fs, n, a) = (1000.0, 1000usize, 1.0);
+        for d in [2.0, 2.5, 3.3, 4.5, 7.0] {
+            let (f1, f2) = (20.25, 20.25 + d);
+            let x: Vec<f64> = sine(n, fs, f1, a)
+                .iter()
+                .zip(sine(n, fs, f2, a))
+                .map(|(u, v)| u + v)
+                .collect();
+            let read = tone_amplitudes(&x, fs, &[f1]).unwrap()[0];
+            let bound = 1.0 / (PI * d * (d * d - 1.0)) + 1e-4;
+            assert!(rel(read, a) <= bound, "d {d}: {read}, bound {bound}");
+        }
+    }
+
+    // ---- peak_prominences ----------------------------------------------
+
+    /// The prominences by the definition, literally: O(n^2).
+    fn prominences_brute_force(x: &[f64]) -> Vec<f64> {
+        let n = x.len();
+        let mut out = Vec::new();
+        for i in 1..n.saturating_sub(1) {
+            let plateau_end = (i..n).take_while(|&j| x[j] == x[i]).last().unwrap();
+            let is_max = x[i - 1] < x[i] && plateau_end + 1 < n && x[plateau_end + 1] < x[i];
+            if !is_max {
+                continue;
+            }
+            let base = |range: &mut dyn Iterator<Item = usize>| {
+                range
+                    .take_while(|&j| x[j] <= x[i])
+                    .map(|j| x[j])
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let left = base(&mut (0..i).rev());
+            let right = base(&mut (i + 1..n));
+            out.push(x[i] - left.max(right));
+        }
+        out
+    }
+
+    #[test]
+    fn prominences_of_hand_computed_sequences() {
+        // 3: left base 0 (start), right base 1 (before 4) -> 2.
+        // 4: left base 0 (start, 3 is lower), right base 2 (before 5) -> 2.
+        // 5: bases 0 and 0 (both ends) -> 5.
+        assert_eq!(
+            peak_prominences(&[0.0, 3.0, 1.0, 4.0, 2.0, 5.0, 0.0]).unwrap(),
+            [2.0, 2.0, 5.0]
+        );
+        // Equal peaks see past each other: each reaches both ends; the
+        // plateau (2, 2) is one maximum; a rising end is not a maximum.
+        assert_eq!(
+            peak_prominences(&[1.0, 2.0, 2.0, 0.5, 2.0, -1.0, 3.0]).unwrap(),
+            // Plateau: left base 1 (to the start), right base -1 (before
+            // the 3) -> 1. The lone 2: the plateau is equal, not higher, so
+            // its left base runs to the start (0.5), right base -1 -> 1.5.
+            [1.0, 1.5]
+        );
+        // No interior maximum.
+        assert!(peak_prominences(&[1.0, 2.0, 3.0]).unwrap().is_empty());
+        assert!(peak_prominences(&[1.0]).unwrap().is_empty());
+        assert!(peak_prominences(&[2.0, 2.0, 2.0]).unwrap().is_empty());
+        // 5: bases 0 (start) and 1 (before 6) -> 4. The bump 4.5: bases 4
+        // (before 5) and 1 (before 6) -> 0.5. 6: both ends -> 6.
+        assert_eq!(
+            peak_prominences(&[0.0, 5.0, 4.0, 4.5, 1.0, 6.0, 0.0]).unwrap(),
+            [4.0, 0.5, 6.0]
+        );
+    }
+
+    #[test]
+    fn prominences_match_brute_force_on_random_data() {
+        // Integer-valued noise has many ties and plateaus; real noise none.
+        for seed in 0..300u64 {
+            let len = (seed % 60) as usize + 1;
+            let x: Vec<f64> = noise(len, seed + 1)
+                .iter()
+                .map(|v| (v * 3.0).round())
+                .collect();
+            assert_eq!(
+                peak_prominences(&x).unwrap(),
+                prominences_brute_force(&x),
+                "{x:?}"
+            );
+        }
+        let x = noise(3000, 77);
+        assert_eq!(peak_prominences(&x).unwrap(), prominences_brute_force(&x));
+    }
+
+    #[test]
+    fn prominent_peaks_of_a_sine_are_its_periods() {
+        // 7 periods in 1 s at 1 kHz from phase 0: 7 crests. The first one's
+        // left base is the start (sin 0 = 0), so its prominence is A; the
+        // others reach a trough on both sides, 2A, less the sampling's
+        // miss of the extremes (at most 1 - cos(pi 7 / 1000) = 2.4e-4).
+        let a = 5.0;
+        let x = sine(1000, 1000.0, 7.0, a);
+        let p = peak_prominences(&x).unwrap();
+        assert_eq!(p.len(), 7, "{p:?}");
+        assert!(rel(p[0], a) < 3e-4, "{}", p[0]);
+        for q in &p[1..] {
+            assert!(rel(*q, 2.0 * a) < 3e-4, "{q}");
+        }
+        // Any threshold below A counts every period; small noise adds
+        // maxima but none as prominent.
+        let noisy: Vec<f64> = x
+            .iter()
+            .zip(noise(1000, 3))
+            .map(|(s, e)| s + 0.05 * e)
+            .collect();
+        let p = peak_prominences(&noisy).unwrap();
+        assert!(p.len() > 7);
+        assert_eq!(p.iter().filter(|q| **q > 0.4 * a).count(), 7);
+    }
+
+    #[test]
+    fn prominences_reject_empty_and_non_finite() {
+        assert!(matches!(
+            peak_prominences(&[]),
+            Err(SignalError::TooShort { min: 1, .. })
+        ));
+        assert!(matches!(
+            peak_prominences(&[0.0, f64::NAN, 0.0]),
+            Err(SignalError::NonFinite { index: 1, .. })
+        ));
+        assert!(matches!(
+            peak_prominences(&[-f64::MAX, f64::MAX, -f64::MAX]),
+            Err(SignalError::Overflow { .. })
+        ));
     }
 
     // ---- errors -------------------------------------------------------
@@ -971,9 +1340,6 @@ mod tests {
             );
             assert!(err.to_string().contains("`frequency_hz`"));
         }
-        // peaks skips them rather than failing.
-        let named = vec![("neg".to_string(), -1.0), ("nan".to_string(), f64::NAN)];
-        assert!(s.peaks(&named).is_empty());
     }
 
     #[test]
@@ -989,7 +1355,6 @@ mod tests {
         s.frequencies_hz.clear();
         s.amplitudes.clear();
         assert!(s.amplitude_at(0.0).is_err());
-        assert!(s.peaks(&[("x".to_string(), 0.0)]).is_empty());
         let mut s = good.clone();
         s.resolution_hz = 0.0;
         assert!(s.amplitude_at(1.0).is_err());
@@ -1005,6 +1370,5 @@ mod tests {
     fn public_types_are_serializable() {
         fn assert_serialize<T: serde::Serialize>() {}
         assert_serialize::<Spectrum>();
-        assert_serialize::<Peak>();
     }
 }
