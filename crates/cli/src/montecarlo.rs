@@ -123,8 +123,8 @@ pub fn finish(manifest: &Manifest, rows: &[Row], dir: &Path) -> Result<String, S
     let by_metric: BTreeMap<&str, Statistics> = METRICS
         .iter()
         .filter_map(|m| {
-            let v: Vec<f64> = rows.iter().filter_map(|r| r.metric(m)).collect();
-            statistics(&v).map(|s| (*m, s))
+            let v: Vec<f64> = rows.iter().filter_map(|r| r.metric(&m.name)).collect();
+            statistics(&v).map(|s| (m.name.as_str(), s))
         })
         .collect();
     let path = dir.join("statistics.json");

@@ -260,10 +260,17 @@ pub fn write(
     crate::figures::write_run_figures(dir, p, &run.samples, &run.metrics, figures)
 }
 
-/// The one-line report of a run.
+/// The one-line report of a run, with how far the output shaft turns in the
+/// window (a peak-to-peak depends on it).
 pub fn headline(m: &Metrics) -> String {
     format!(
-        "LTE peak-to-peak {:.4e} rad ({:.2} arcsec), RMS {:.4e} rad over [{}, {}] s",
-        m.lte_pp_rad, m.lte_pp_arcsec, m.lte_rms_rad, m.window_s[0], m.window_s[1]
+        "LTE peak-to-peak {:.4e} rad ({:.2} arcsec), RMS {:.4e} rad, mean {:.4e} rad over [{}, {}] s ({:.3} output revolutions)",
+        m.lte_pp_rad,
+        m.lte_pp_arcsec,
+        m.lte_rms_rad,
+        m.lte_mean_rad,
+        m.window_s[0],
+        m.window_s[1],
+        m.window_output_revolutions
     )
 }

@@ -9,7 +9,7 @@ use clap::Args;
 
 use crate::ScenarioArgs;
 use crate::batch::manifest::{Case, Kind, Manifest, Shard, case_id};
-use crate::batch::rows::{METRICS, Row};
+use crate::batch::rows::{METRICS, Row, is_metric};
 use crate::batch::{self, Execution};
 use crate::run::DynamicArgs;
 
@@ -195,11 +195,12 @@ fn split_values(list: &str) -> Vec<String> {
 
 /// Runs `spurdyn sweep`.
 pub fn run(args: &SweepArgs) -> Result<String, String> {
-    if !METRICS.contains(&args.metric.as_str()) {
+    if !is_metric(&args.metric) {
+        let names: Vec<&str> = METRICS.iter().map(|m| m.name.as_str()).collect();
         return Err(format!(
             "--metric {}: one of {}",
             args.metric,
-            METRICS.join(", ")
+            names.join(", ")
         ));
     }
     let first = values(&args.values, &args.range, "")?;

@@ -301,7 +301,10 @@ fn monte_carlo_rows_are_the_directly_computed_kinematic_te() {
         ],
     ));
     let csv = String::from_utf8(read(&out.join("montecarlo.csv"))).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
     let mut direct = Vec::new();
+    let mut direct_mesh1 = Vec::new();
     for (k, line) in csv.lines().skip(1).enumerate() {
         let seed = 40 + k as u64;
         let mut edits: Vec<Edit> = KINEMATIC_IE
@@ -332,13 +335,24 @@ fn monte_carlo_rows_are_the_directly_computed_kinematic_te() {
                 )
             })
             .collect();
-        let pp = metrics(&p, &samples, p.settle, p.t_end, p.output_rate)
-            .unwrap()
-            .lte_pp_rad;
+        let m = metrics(&p, &samples, p.settle, p.t_end, p.output_rate).unwrap();
+        let pp = m.lte_pp_rad;
         let fields: Vec<&str> = line.split(',').collect();
         assert_eq!(fields[1], seed.to_string());
         assert_eq!(fields[3].parse::<f64>().unwrap(), pp, "seed {seed}");
+        // The added columns hold the same run's metrics.
+        let value = |name: &str| fields[column(name)].parse::<f64>().unwrap();
+        assert_eq!(value("lte_mean_rad"), m.lte_mean_rad, "seed {seed}");
+        assert_eq!(value("lte_fluctuations"), m.lte_fluctuations as f64);
+        assert_eq!(value("pair1_separated"), m.pair1_separated);
+        assert_eq!(
+            value("pair2_contact_changes_per_s"),
+            m.pair2_contact_changes_per_s
+        );
+        let mesh1 = m.peak("f_mesh1").unwrap();
+        assert_eq!(value("peak_f_mesh1_rad"), mesh1);
         direct.push(pp);
+        direct_mesh1.push(mesh1);
     }
     assert_eq!(direct.len(), 9);
     let stats: serde_json::Value =
@@ -351,6 +365,11 @@ fn monte_carlo_rows_are_the_directly_computed_kinematic_te() {
     assert!((s["mean"].as_f64().unwrap() - mean).abs() <= 1e-15 * mean);
     assert!((s["std"].as_f64().unwrap() - std).abs() <= 1e-12 * std);
     assert_eq!(s["percentiles"]["p50"].as_f64().unwrap(), sorted[4]);
+    assert_eq!(s["count"], 9);
+    // The statistics cover the added columns too.
+    let mesh1_mean = direct_mesh1.iter().sum::<f64>() / 9.0;
+    let s = &stats["peak_f_mesh1_rad"];
+    assert!((s["mean"].as_f64().unwrap() - mesh1_mean).abs() <= 1e-15 * mesh1_mean);
     assert_eq!(s["count"], 9);
     // Different gear sets differ: the phases are really drawn per seed.
     assert!(sorted[8] > sorted[0] * 1.01, "{sorted:?}");

@@ -312,6 +312,100 @@ fn simulate_and_static_write_the_same_layout() {
 }
 
 #[test]
+fn summary_has_every_window_metric_for_both_presets() {
+    let dir = std::env::temp_dir().join(format!("spurdyn-cli-metrics-{}", std::process::id()));
+    let named = [
+        "f_in", "f_mid", "2f_mid", "f_out", "f_mesh1", "2f_mesh1", "3f_mesh1", "f_mesh2",
+        "2f_mesh2", "3f_mesh2",
+    ];
+    for preset in ["paper-baseline", "paper-optimized"] {
+        let out_dir = dir.join(preset);
+        let out = spurdyn(&[
+            "simulate",
+            "--scenario",
+            preset,
+            "--integrator",
+            "fast",
+            "--t-end",
+            "1.5",
+            "--out",
+            out_dir.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{preset}: {}", stderr(&out));
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+                .unwrap();
+        let number = |key: &str| {
+            let x = v[key]
+                .as_f64()
+                .unwrap_or_else(|| panic!("{preset}: {key} missing or not a number"));
+            assert!(x.is_finite(), "{preset}: {key} = {x}");
+            x
+        };
+        for key in [
+            "lte_mean_rad",
+            "lte_fluctuations",
+            "fluctuation_prominence_arcsec",
+            "window_output_revolutions",
+            "pair1_drive_flank",
+            "pair1_separated",
+            "pair1_back_flank",
+            "pair1_contact_changes_per_s",
+            "pair2_drive_flank",
+            "pair2_separated",
+            "pair2_back_flank",
+            "pair2_contact_changes_per_s",
+        ] {
+            number(key);
+        }
+        assert_eq!(number("fluctuation_prominence_arcsec"), 2.0);
+        // The LTE rattles by more than the 2 arcsec threshold.
+        assert!(number("lte_fluctuations") >= 1.0, "{preset}");
+        // Window [1, 1.5] s at 1 rev/s through i = 100.
+        assert!((number("window_output_revolutions") - 0.5 / 100.0).abs() < 1e-4);
+        for pair in ["pair1", "pair2"] {
+            let shares: f64 = ["drive_flank", "separated", "back_flank"]
+                .iter()
+                .map(|s| number(&format!("{pair}_{s}")))
+                .sum();
+            assert!((shares - 1.0).abs() < 1e-12, "{preset} {pair}: {shares}");
+        }
+        // The sampled changes in the 0.5 s window cannot exceed the
+        // integrator's exact count over the whole run.
+        for (i, pair) in ["pair1", "pair2"].iter().enumerate() {
+            let sampled = number(&format!("{pair}_contact_changes_per_s")) * 0.5;
+            let exact = v["contact_changes"][i].as_f64().unwrap();
+            assert!(sampled <= exact, "{preset} {pair}: {sampled} > {exact}");
+        }
+        let peaks = v["peaks"].as_array().unwrap();
+        let names: Vec<&str> = peaks.iter().map(|p| p["name"].as_str().unwrap()).collect();
+        assert_eq!(names, named, "{preset}");
+        for p in peaks {
+            assert!(
+                p["amplitude_rad"].as_f64().unwrap().is_finite(),
+                "{preset} {p}"
+            );
+        }
+        // A 0.5 s window's two bins are 4 Hz: the shaft rates and f_mesh2
+        // (3.6 Hz) are unresolved, 2f_mesh2 (7.2 Hz) is 3.6 Hz from f_mesh2,
+        // 3f_mesh2 (10.8 Hz) 3.6 Hz from 2f_mesh2, the pair 1 orders resolved.
+        let unresolved: Vec<&str> = v["unresolved_frequencies"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|n| n.as_str().unwrap())
+            .collect();
+        assert_eq!(
+            unresolved,
+            [
+                "f_in", "f_mid", "2f_mid", "f_out", "f_mesh2", "2f_mesh2", "3f_mesh2"
+            ],
+            "{preset}"
+        );
+    }
+}
+
+#[test]
 fn modes_and_params_report_the_resolved_drive() {
     let out = spurdyn(&["modes", "--scenario", "paper-baseline", "--json"]);
     assert!(out.status.success(), "{}", stderr(&out));

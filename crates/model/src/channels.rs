@@ -260,6 +260,7 @@ pub static UNIT_SUFFIXES: &[(&str, &str)] = &[
     ("_rad", "rad"),
     ("_kg_m2", "kg m^2"),
     ("_nm", "N m"),
+    ("_per_s", "1/s"),
     ("_hz", "Hz"),
     ("_mm", "mm"),
     ("_um", "um"),
@@ -395,6 +396,10 @@ mod tests {
         assert_eq!(split_unit("damping_n_s_per_m"), ("damping", Some("N s/m")));
         assert_eq!(split_unit("omega0_rad_s"), ("omega0", Some("rad/s")));
         assert_eq!(split_unit("lte_pp_arcsec"), ("lte_pp", Some("arcsec")));
+        assert_eq!(
+            split_unit("pair1_contact_changes_per_s"),
+            ("pair1_contact_changes", Some("1/s"))
+        );
         assert_eq!(split_unit("slot0"), ("slot0", None));
         assert_eq!(split_unit("_m"), ("_m", None));
     }

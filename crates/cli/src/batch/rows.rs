@@ -7,19 +7,86 @@
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::LazyLock;
 
 use spurdyn_model::metrics::Metrics;
+use spurdyn_model::params::CharacteristicFrequencies;
 
 use super::manifest::{Case, Manifest};
 
-/// The metric columns, in order.
-pub const METRICS: [&str; 5] = [
-    "lte_pp_rad",
-    "lte_pp_arcsec",
-    "lte_rms_rad",
-    "max_abs_f1_n",
-    "max_abs_f2_n",
+/// Reads one scalar of a run's [`Metrics`].
+type Scalar = fn(&Metrics) -> f64;
+
+/// How a metric column is read from a run's [`Metrics`].
+#[derive(Debug, Clone, Copy)]
+enum Reading {
+    /// A scalar of the metrics.
+    Scalar(Scalar),
+    /// The amplitude at the named characteristic frequency (NaN if the
+    /// metrics lack it; `metrics()` always lists every one).
+    Peak(&'static str),
+}
+
+/// One metric column of the rows file.
+#[derive(Debug, Clone)]
+pub struct Metric {
+    /// The column's name.
+    pub name: String,
+    reading: Reading,
+}
+
+impl Metric {
+    fn read(&self, m: &Metrics) -> f64 {
+        match self.reading {
+            Reading::Scalar(f) => f(m),
+            Reading::Peak(name) => m.peak(name).unwrap_or(f64::NAN),
+        }
+    }
+}
+
+/// The scalar metric columns, in order; the first five are the columns of
+/// the files written before the others were added, which keep their place.
+const SCALARS: &[(&str, Scalar)] = &[
+    ("lte_pp_rad", |m| m.lte_pp_rad),
+    ("lte_pp_arcsec", |m| m.lte_pp_arcsec),
+    ("lte_rms_rad", |m| m.lte_rms_rad),
+    ("max_abs_f1_n", |m| m.max_abs_mesh_force_n[0]),
+    ("max_abs_f2_n", |m| m.max_abs_mesh_force_n[1]),
+    ("lte_mean_rad", |m| m.lte_mean_rad),
+    ("lte_fluctuations", |m| m.lte_fluctuations as f64),
+    ("window_output_revolutions", |m| m.window_output_revolutions),
+    ("pair1_drive_flank", |m| m.pair1_drive_flank),
+    ("pair1_separated", |m| m.pair1_separated),
+    ("pair1_back_flank", |m| m.pair1_back_flank),
+    ("pair1_contact_changes_per_s", |m| {
+        m.pair1_contact_changes_per_s
+    }),
+    ("pair2_drive_flank", |m| m.pair2_drive_flank),
+    ("pair2_separated", |m| m.pair2_separated),
+    ("pair2_back_flank", |m| m.pair2_back_flank),
+    ("pair2_contact_changes_per_s", |m| {
+        m.pair2_contact_changes_per_s
+    }),
 ];
+
+/// The metric columns, in order: [`SCALARS`], then `peak_<name>_rad` for
+/// every characteristic frequency (f_in, f_mid, ..., 3f_mesh2).
+pub static METRICS: LazyLock<Vec<Metric>> = LazyLock::new(|| {
+    let scalars = SCALARS.iter().map(|(name, f)| Metric {
+        name: name.to_string(),
+        reading: Reading::Scalar(*f),
+    });
+    let peaks = CharacteristicFrequencies::names().map(|name| Metric {
+        name: format!("peak_{name}_rad"),
+        reading: Reading::Peak(name),
+    });
+    scalars.chain(peaks).collect()
+});
+
+/// Whether `name` is a metric column.
+pub fn is_metric(name: &str) -> bool {
+    METRICS.iter().any(|m| m.name == name)
+}
 
 /// One finished case.
 #[derive(Debug, Clone, PartialEq)]
@@ -29,7 +96,7 @@ pub struct Row {
     /// The case's defining values.
     pub values: Vec<String>,
     /// The metrics in [`METRICS`] order, or why the case failed.
-    pub outcome: Result<[f64; 5], String>,
+    pub outcome: Result<Vec<f64>, String>,
 }
 
 impl Row {
@@ -38,21 +105,13 @@ impl Row {
         Self {
             case: case.id.clone(),
             values: case.values.clone(),
-            outcome: result.map(|m| {
-                [
-                    m.lte_pp_rad,
-                    m.lte_pp_arcsec,
-                    m.lte_rms_rad,
-                    m.max_abs_mesh_force_n[0],
-                    m.max_abs_mesh_force_n[1],
-                ]
-            }),
+            outcome: result.map(|m| METRICS.iter().map(|c| c.read(&m)).collect()),
         }
     }
 
     /// The value of metric `name` (None for a failed case or an unknown name).
     pub fn metric(&self, name: &str) -> Option<f64> {
-        let i = METRICS.iter().position(|m| *m == name)?;
+        let i = METRICS.iter().position(|m| m.name == name)?;
         self.outcome.as_ref().ok().map(|v| v[i])
     }
 
@@ -90,13 +149,10 @@ impl Row {
         let status = &fields[1 + columns];
         let metrics = &fields[2 + columns..2 + columns + METRICS.len()];
         let outcome = match status.as_str() {
-            "ok" => {
-                let v: Vec<f64> = metrics
-                    .iter()
-                    .map(|m| m.parse().ok())
-                    .collect::<Option<_>>()?;
-                Ok(v.try_into().ok()?)
-            }
+            "ok" => Ok(metrics
+                .iter()
+                .map(|m| m.parse().ok())
+                .collect::<Option<_>>()?),
             "error" => Err(fields[fields.len() - 1].clone()),
             _ => return None,
         };
@@ -155,7 +211,7 @@ impl RowFile {
         let mut fields = vec!["case".to_string()];
         fields.extend(manifest.columns.iter().cloned());
         fields.push("status".into());
-        fields.extend(METRICS.iter().map(|m| m.to_string()));
+        fields.extend(METRICS.iter().map(|m| m.name.clone()));
         fields.push("error".into());
         Self {
             path: dir.join(manifest.kind.rows_file()),
@@ -238,7 +294,11 @@ mod tests {
         let ok = Row {
             case: "case-0001".into(),
             values: vec!["{ kind = \"sine\", a = [1, 2] }".into()],
-            outcome: Ok([1.2345678901234567e-4, 25.5, 1e-300, 0.1, 3.0]),
+            outcome: Ok((0..METRICS.len())
+                .map(|i| {
+                    [1.2345678901234567e-4, 25.5, 1e-300, 0.1, -3.0, 0.0][i % 6] * (i + 1) as f64
+                })
+                .collect()),
         };
         let failed = Row {
             case: "case-0002".into(),
@@ -254,5 +314,100 @@ mod tests {
         // A torn line (an interrupted write) is not a row.
         let torn = &ok.line()[..20];
         assert_eq!(Row::parse(torn, 1), None);
+        // Nor is a row with the metric columns of an older file (5).
+        let old = "case-0001,-3,ok,1,2,3,4,5,";
+        assert_eq!(Row::parse(old, 1), None);
+    }
+
+    #[test]
+    fn metric_columns_keep_the_old_ones_first_and_name_every_frequency() {
+        let names: Vec<&str> = METRICS.iter().map(|m| m.name.as_str()).collect();
+        assert_eq!(
+            names[..5],
+            [
+                "lte_pp_rad",
+                "lte_pp_arcsec",
+                "lte_rms_rad",
+                "max_abs_f1_n",
+                "max_abs_f2_n"
+            ]
+        );
+        let peaks: Vec<String> = CharacteristicFrequencies::new(1.0, [18, 90, 18, 360])
+            .named()
+            .into_iter()
+            .map(|(name, _)| format!("peak_{name}_rad"))
+            .collect();
+        assert_eq!(names[names.len() - 10..], peaks);
+        assert!(names.contains(&"peak_2f_mid_rad") && names.contains(&"peak_f_mesh2_rad"));
+        let mut unique = names.clone();
+        unique.sort();
+        unique.dedup();
+        assert_eq!(unique.len(), names.len());
+    }
+
+    #[test]
+    fn each_metric_column_reads_its_summary_key() {
+        // Metrics whose numbers all differ, so a column reading the wrong
+        // field shows. Every scalar column is the summary.json key of the
+        // same name, except the mesh forces (an array there).
+        let named = CharacteristicFrequencies::new(1.0, [18, 90, 18, 360]).named();
+        let m = Metrics {
+            lte_pp_rad: 1.0,
+            lte_pp_arcsec: 2.0,
+            lte_rms_rad: 3.0,
+            lte_mean_rad: 4.0,
+            lte_fluctuations: 5,
+            fluctuation_prominence_arcsec: 6.0,
+            window_s: [7.0, 8.0],
+            window_output_revolutions: 9.0,
+            characteristic_frequencies_hz: named.iter().cloned().collect(),
+            peaks: named
+                .iter()
+                .enumerate()
+                .map(|(j, (name, f))| spurdyn_model::metrics::PeakRad {
+                    name: name.clone(),
+                    frequency_hz: *f,
+                    amplitude_rad: 100.0 + j as f64,
+                })
+                .collect(),
+            unresolved_frequencies: vec![],
+            spectrum_resolution_hz: 10.0,
+            max_abs_mesh_force_n: [11.0, 12.0],
+            pair1_drive_flank: 13.0,
+            pair1_separated: 14.0,
+            pair1_back_flank: 15.0,
+            pair1_contact_changes_per_s: 16.0,
+            pair2_drive_flank: 17.0,
+            pair2_separated: 18.0,
+            pair2_back_flank: 19.0,
+            pair2_contact_changes_per_s: 20.0,
+        };
+        let json = serde_json::to_value(&m).unwrap();
+        let row = Row::new(
+            &Case {
+                id: "case-1".into(),
+                values: vec![],
+            },
+            Ok(m.clone()),
+        );
+        for (i, column) in METRICS.iter().enumerate() {
+            let value = row.metric(&column.name).unwrap();
+            let expected = match column.name.as_str() {
+                "max_abs_f1_n" => 11.0,
+                "max_abs_f2_n" => 12.0,
+                name => match name
+                    .strip_prefix("peak_")
+                    .and_then(|n| n.strip_suffix("_rad"))
+                {
+                    Some(frequency) => {
+                        100.0 + named.iter().position(|(n, _)| n == frequency).unwrap() as f64
+                    }
+                    None => json[name]
+                        .as_f64()
+                        .unwrap_or_else(|| panic!("{name} not in summary")),
+                },
+            };
+            assert_eq!(value, expected, "column {i} {}", column.name);
+        }
     }
 }
