@@ -194,7 +194,7 @@ pub struct Marker {
 /// The characteristic `frequencies` worth marking on a spectrum plotted up to
 /// `f_max_hz` with bin spacing `resolution_hz`, lowest first: those within
 /// the range and at least two bins above zero (below that the window cannot
-/// resolve them, the same rule as the metrics' peaks).
+/// resolve them: the metrics list them in `unresolved_frequencies`).
 pub fn markers(
     frequencies: &BTreeMap<String, f64>,
     f_max_hz: f64,
