@@ -198,7 +198,7 @@ struct Report<'a> {
     seeds: Vec<u64>,
     integrator: &'a str,
     t_end_s: Option<f64>,
-    metrics: BTreeMap<&'static str, Paired>,
+    metrics: BTreeMap<&'a str, Paired>,
 }
 
 /// The values of `metric` for `seeds` in `rows`, where both sides have one.
@@ -336,11 +336,11 @@ pub fn run(args: &CompareArgs) -> Result<String, String> {
         report.push_str("a shard: merge each side's shards, then --resume on the merged directory writes the comparison");
         return Ok(report);
     }
-    let metrics: BTreeMap<&'static str, Paired> = METRICS
+    let metrics: BTreeMap<&str, Paired> = METRICS
         .iter()
         .filter_map(|m| {
-            let (_, x, y) = pairs(m, &seeds, &rows[0], &rows[1]);
-            paired(&x, &y).map(|p| (*m, p))
+            let (_, x, y) = pairs(&m.name, &seeds, &rows[0], &rows[1]);
+            paired(&x, &y).map(|p| (m.name.as_str(), p))
         })
         .collect();
     let (integrator, _) = Manifest::run_options(&args.dynamic, false)?;
