@@ -45,6 +45,12 @@ pub struct CompareArgs {
     seeds: String,
     #[command(flatten)]
     dynamic: DynamicArgs,
+    /// Side A is the static TE of its scenario (STE against B's DTE, say).
+    #[arg(long)]
+    static_a: bool,
+    /// Side B is the static TE of its scenario.
+    #[arg(long)]
+    static_b: bool,
     /// Which files each run writes (`data` keeps the time series the overlays need).
     #[arg(long, value_enum, default_value = "data")]
     write: Write,
@@ -117,6 +123,8 @@ pub struct Paired {
     pub diff_std: f64,
     /// `diff` in per cent of A's mean.
     pub diff_pct: f64,
+    /// B's mean over A's (the DTE/STE p-p ratio when A is static).
+    pub ratio: f64,
     /// 95 % confidence interval of the mean difference (Student t, n - 1
     /// degrees of freedom).
     pub ci95: [f64; 2],
@@ -182,6 +190,7 @@ pub fn paired(a: &[f64], b: &[f64]) -> Option<Paired> {
         diff,
         diff_std,
         diff_pct: pct(diff),
+        ratio: mean_b / mean_a,
         ci95,
         ci95_pct: ci95.map(pct),
         correlation: covariance / (std_a * std_b),
@@ -196,7 +205,7 @@ struct Report<'a> {
     scenario_b: &'a str,
     sets: &'a [String],
     seeds: Vec<u64>,
-    integrator: &'a str,
+    integrators: [&'a str; 2],
     t_end_s: Option<f64>,
     metrics: BTreeMap<&'a str, Paired>,
 }
@@ -271,8 +280,13 @@ fn differences_figure(seeds: &[u64], a: &[f64], b: &[f64], p: &Paired, title: St
 }
 
 /// The manifest of one side.
-fn side(args: &CompareArgs, scenario: &str, cases: &[Case]) -> Result<Manifest, String> {
-    let (integrator, tolerance_scale) = Manifest::run_options(&args.dynamic, false)?;
+fn side(
+    args: &CompareArgs,
+    scenario: &str,
+    static_te: bool,
+    cases: &[Case],
+) -> Result<Manifest, String> {
+    let (integrator, tolerance_scale) = Manifest::run_options(&args.dynamic, static_te)?;
     Ok(Manifest {
         kind: Kind::Montecarlo,
         scenario: scenario.to_string(),
@@ -322,8 +336,10 @@ pub fn run(args: &CompareArgs) -> Result<String, String> {
     };
     let mut rows = Vec::new();
     let mut report = String::new();
-    for (name, scenario) in [("a", a), ("b", b)] {
-        let manifest = side(args, scenario, &cases)?;
+    let mut integrators = Vec::new();
+    for (name, scenario, static_te) in [("a", a, args.static_a), ("b", b, args.static_b)] {
+        let manifest = side(args, scenario, static_te, &cases)?;
+        integrators.push(manifest.integrator.clone());
         let dir = args.out.join(name);
         let side_rows = batch::run(&manifest, &dir, execution)?;
         report.push_str(&format!(
@@ -343,13 +359,12 @@ pub fn run(args: &CompareArgs) -> Result<String, String> {
             paired(&x, &y).map(|p| (m.name.as_str(), p))
         })
         .collect();
-    let (integrator, _) = Manifest::run_options(&args.dynamic, false)?;
     let json = Report {
         scenario_a: a,
         scenario_b: b,
         sets: &args.sets,
         seeds: seeds.clone(),
-        integrator: &integrator,
+        integrators: [&integrators[0], &integrators[1]],
         t_end_s: args.dynamic.t_end,
         metrics: metrics.clone(),
     };
@@ -359,11 +374,11 @@ pub fn run(args: &CompareArgs) -> Result<String, String> {
     };
     write("compare.json", crate::to_json(&json)? + "\n")?;
     let mut csv = String::from(
-        "metric,n,mean_a,std_a,mean_b,std_b,diff,diff_pct,ci95_low,ci95_high,correlation,verdict\n",
+        "metric,n,mean_a,std_a,mean_b,std_b,diff,diff_pct,ratio,ci95_low,ci95_high,correlation,verdict\n",
     );
     for (m, p) in &metrics {
         csv.push_str(&format!(
-            "{m},{},{},{},{},{},{},{},{},{},{},{}\n",
+            "{m},{},{},{},{},{},{},{},{},{},{},{},{}\n",
             p.n,
             p.mean_a,
             p.std_a,
@@ -371,6 +386,7 @@ pub fn run(args: &CompareArgs) -> Result<String, String> {
             p.std_b,
             p.diff,
             p.diff_pct,
+            p.ratio,
             p.ci95[0],
             p.ci95[1],
             p.correlation,

@@ -449,10 +449,10 @@ fn compare_pairs_two_scenarios_over_seeds() {
         ));
     }
     std::fs::write(&perfect, text).unwrap();
-    let compare = |b: &str, dir: &str| {
+    let compare = |b: &str, dir: &str, extra: &[&str]| {
         let out = root.join(dir);
-        let run = spurdyn(&[
-            "compare",
+        let mut args = extra.to_vec();
+        args.extend([
             "--scenario",
             "paper-baseline",
             "--scenario",
@@ -467,6 +467,7 @@ fn compare_pairs_two_scenarios_over_seeds() {
             "--out",
             out.to_str().unwrap(),
         ]);
+        let run = spurdyn(&args);
         assert!(run.status.success(), "{}", stderr(&run));
         let json: serde_json::Value =
             serde_json::from_slice(&read(&out.join("compare.json"))).unwrap();
@@ -474,14 +475,22 @@ fn compare_pairs_two_scenarios_over_seeds() {
         assert!(out.join("lte-seed-1.png").is_file() && out.join("spectrum-seed-1.png").is_file());
         json["metrics"]["lte_pp_rad"].clone()
     };
-    let same = compare("paper-baseline", "same");
+    let same = compare("paper-baseline", "same", &["compare"]);
     assert_eq!(same["diff"], 0.0);
     assert_eq!(same["ci95"], serde_json::json!([0.0, 0.0]));
     assert_eq!(same["verdict"], "not significant");
     assert_eq!(same["n"], 4);
-    let off = compare(perfect.to_str().unwrap(), "off");
+    let off = compare(perfect.to_str().unwrap(), "off", &["compare"]);
     assert_eq!(off["verdict"], "lower");
     assert!(off["ci95"][1].as_f64().unwrap() < 0.0);
     assert!(off["diff_pct"].as_f64().unwrap() < -50.0, "{off}");
+    // STE against DTE of the same gear sets: the ratio of the p-p means and
+    // the correlation over the seeds.
+    let ste = compare("paper-baseline", "ste", &["compare", "--static-a"]);
+    let ratio = ste["ratio"].as_f64().unwrap();
+    let means = ste["mean_b"].as_f64().unwrap() / ste["mean_a"].as_f64().unwrap();
+    assert_eq!(ratio, means);
+    assert!(ratio > 1.0, "DTE/STE {ratio}");
+    assert!(ste["correlation"].as_f64().unwrap().abs() <= 1.0);
     let _ = std::fs::remove_dir_all(&root);
 }
