@@ -33,7 +33,7 @@ pub enum Integrator {
 #[derive(Debug, Clone, Args)]
 pub struct DynamicArgs {
     /// Simulated time (s); overrides run.t_end_s.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub t_end: Option<f64>,
     /// Time integrator.
     #[arg(long, value_enum, default_value = "reference")]

@@ -14,7 +14,7 @@ pub struct StaticArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
     /// Simulated time (s); overrides run.t_end_s.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     t_end: Option<f64>,
     /// Output directory (created if missing).
     #[arg(long)]

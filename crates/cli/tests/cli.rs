@@ -501,3 +501,70 @@ fn write_selects_the_files_of_a_run() {
     }
     let _ = std::fs::remove_dir_all(&root);
 }
+
+/// The messages issue 17 found misleading: each names what the user gave
+/// and the range or the fix, and nothing panics.
+#[test]
+fn hostile_inputs_get_clear_errors() {
+    let dir = common::temp_dir("hostile", "cases");
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("out");
+    let out = out.to_str().unwrap();
+    let shadow = dir.join("paper-baseline");
+    std::fs::write(&shadow, "not a scenario").unwrap();
+    let cases: [(&[&str], &str); 6] = [
+        (
+            &[
+                "static",
+                "--t-end",
+                "1.2",
+                "--set",
+                "load.torque.torque_nm=1e300",
+            ],
+            "load.torque: the load's peak torque, 1e300 N m at the load, is beyond",
+        ),
+        (
+            &[
+                "simulate",
+                "--integrator",
+                "fast",
+                "--set",
+                "drive={kind=\"torque\",torque_nm=1e12}",
+            ],
+            "drive: the motor's peak torque times the ratio",
+        ),
+        (
+            &["simulate", "--t-end", "-1"],
+            "--t-end -1: run.t_end_s = -1 is out of range: allowed > 0",
+        ),
+        (
+            &["simulate", "--t-end", "nan"],
+            "--t-end NaN: run.t_end_s = NaN is out of range",
+        ),
+        (
+            &["simulate", "--t-end", "0.5"],
+            "run.settle_s: the settling time 1 s must be less than run.t_end_s = 0.5 s",
+        ),
+        (
+            &["simulate", "--scenario", dir.to_str().unwrap()],
+            "is a directory: give a scenario TOML file or a preset name",
+        ),
+    ];
+    for (args, expected) in cases {
+        let mut args = args.to_vec();
+        args.extend(["--out", out]);
+        let run = spurdyn(&args);
+        let message = stderr(&run);
+        assert_eq!(run.status.code(), Some(1), "{args:?}: {message}");
+        assert!(message.contains(expected), "{args:?}: {message}");
+        assert!(!message.contains("panicked"), "{message}");
+    }
+    // A file named like a preset does not replace it: the preset is used
+    // (the file would be ./paper-baseline).
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_spurdyn"))
+        .current_dir(&dir)
+        .args(["params", "--scenario", "paper-baseline"])
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", stderr(&run));
+}

@@ -17,7 +17,6 @@
 
 use std::borrow::Cow;
 use std::ffi::{CStr, c_char, c_int};
-use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
 
 use crate::instance::Instance;
@@ -62,7 +61,7 @@ fn with_instance<M: CoSimModel>(
         deliver(&sink, &records);
         Some(status)
     };
-    match catch_unwind(AssertUnwindSafe(run)) {
+    match crate::quiet_panic::caught(run) {
         Ok(Some(status)) => status.code(),
         Ok(None) | Err(_) => Status::Error.code(),
     }
@@ -201,7 +200,7 @@ pub unsafe fn instantiate<M: CoSimModel>(
             }
         }
     };
-    catch_unwind(AssertUnwindSafe(run)).unwrap_or(ptr::null_mut())
+    crate::quiet_panic::caught(run).unwrap_or(ptr::null_mut())
 }
 
 /// Argument checks of `fmi2Instantiate`; returns the resource location.
@@ -260,7 +259,7 @@ pub fn free_instance<M: CoSimModel>(c: Component) {
         drop(cell);
     };
     // A panic while dropping the model cannot be reported any more.
-    let _ = catch_unwind(AssertUnwindSafe(run));
+    let _ = crate::quiet_panic::caught(run);
 }
 
 /// `fmi2SetDebugLogging`.

@@ -9,7 +9,6 @@
 //! `fmi2Reset`, `fmi2SetFMUstate` and `fmi2FreeInstance` lead out.
 
 use std::collections::BTreeMap;
-use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use crate::logger::{LogSettings, Record, Sink};
 use crate::model::{CoSimModel, Experiment, StepError};
@@ -123,7 +122,7 @@ impl<M: CoSimModel> Instance<M> {
             self.log(Status::Error, format!("{}: {msg}", call.name()));
             return Status::Error;
         }
-        match catch_unwind(AssertUnwindSafe(|| body(self))) {
+        match crate::quiet_panic::caught(|| body(self)) {
             Ok(Ok(status)) => status,
             Ok(Err(msg)) => {
                 self.log(Status::Error, format!("{}: {msg}", call.name()));

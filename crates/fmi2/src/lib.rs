@@ -102,6 +102,7 @@ mod logger;
 mod model;
 pub mod model_description;
 mod parameters;
+mod quiet_panic;
 mod registry;
 mod snapshot;
 mod state_machine;

@@ -465,3 +465,32 @@ fn model_failures_panics_and_discards() {
     assert_eq!(fmu.do_step(0.1, 0.1), Status::Error);
     assert_eq!(fmu.terminate(), Status::Ok);
 }
+
+/// A panic inside an FMU call reaches the host as one logged error, never as
+/// text on its stderr: the test runs itself as a child with RUST_BACKTRACE=1
+/// and reads the child's stderr.
+#[test]
+fn a_caught_panic_prints_nothing_on_stderr() {
+    const NAME: &str = "a_caught_panic_prints_nothing_on_stderr";
+    if std::env::var_os("SPURDYN_PANIC_CHILD").is_some() {
+        let api = api();
+        let log = LogBook::new();
+        let fmu = initialized(&api, &log);
+        assert_eq!(fmu.set_integer(&[vr(PANIC_AT)], &[0]), Status::Ok);
+        assert_eq!(fmu.do_step(0.0, 0.1), Status::Error);
+        expect_error(&log, "panic: requested panic at step 0");
+        return;
+    }
+    let out = std::process::Command::new(std::env::current_exe().unwrap())
+        .args(["--exact", NAME, "--nocapture", "--test-threads=1"])
+        .env("SPURDYN_PANIC_CHILD", "1")
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        !stderr.contains("panicked") && !stderr.contains("backtrace"),
+        "{stderr}"
+    );
+}

@@ -329,7 +329,12 @@ impl MeshModel {
                     .collect();
                 kinks.sort_by(f64::total_cmp);
                 let slope_beyond: f64 = loaded.iter().map(|&j| k[j]).sum();
-                let (first, last) = (kinks[0], kinks[kinks.len() - 1]);
+                let (Some(&first), Some(&last)) = (kinks.first(), kinks.last()) else {
+                    // No slot carries stiffness, which only a non-finite
+                    // position gives: no equilibrium exists, and the answer
+                    // is NaN for the caller to refuse rather than a panic.
+                    return f64::NAN;
+                };
                 if force > spring(last) {
                     return last + (force - spring(last)) / slope_beyond;
                 }

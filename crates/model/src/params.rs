@@ -12,7 +12,7 @@ use serde::Serialize;
 use spurdyn_scenario::DriveGeometry;
 pub use spurdyn_scenario::resolved::Load;
 pub use spurdyn_scenario::resolved::Shaping;
-use spurdyn_scenario::resolved::{DriveLaw, ResolvedDrive};
+use spurdyn_scenario::resolved::{DriveLaw, ResolvedDrive, TorqueLimit};
 use spurdyn_stiffness::MeshStiffness;
 
 use crate::mesh::MeshModel;
@@ -181,6 +181,10 @@ pub struct DriveParams {
     pub characteristic_frequencies_hz: CharacteristicFrequencies,
     /// The geometry the parameters came from (pairs, gears, phases).
     pub geometry: DriveGeometry,
+    /// The largest torque at the load the mesh model holds: where a pair's
+    /// static deflection reaches one module (inputs beyond it are refused).
+    #[serde(skip)]
+    pub torque_limit: TorqueLimit,
 }
 
 /// Servo bandwidth of the default PI gains, 5 Hz.
@@ -204,6 +208,7 @@ impl DriveParams {
             shaping,
             load,
             run,
+            torque_limit,
         } = resolved;
         let gears = &geometry.gears;
         let inertia = [
@@ -297,6 +302,7 @@ impl DriveParams {
             reflected_inertia,
             characteristic_frequencies_hz: CharacteristicFrequencies::new(speed_rev_s, teeth),
             geometry,
+            torque_limit,
         }
     }
 }

@@ -130,25 +130,32 @@ impl Scenario {
     }
 
     /// `source` is a preset name or the path of a TOML file; `edits` are
-    /// applied last, in order.
+    /// applied last, in order. A preset's name always means the preset: a
+    /// file of that name is read as `./NAME`.
     pub fn load(source: &str, edits: &[Edit]) -> Result<Self, ScenarioError> {
+        let unknown = match find_preset(source) {
+            Ok((name, text)) => return Self::from_layer(Layer::Preset { name, text }, edits),
+            Err(unknown) => unknown,
+        };
+        if Path::new(source).is_dir() {
+            return Err(ScenarioError::Io {
+                origin: source.into(),
+                message: "is a directory: give a scenario TOML file or a preset name".into(),
+            });
+        }
         if Path::new(source).is_file() {
             let text = std::fs::read_to_string(source).map_err(|e| ScenarioError::Io {
                 origin: source.into(),
                 message: e.to_string(),
             })?;
             Self::from_toml(&text, source, edits)
+        } else if source.ends_with(".toml") || source.contains('/') {
+            Err(ScenarioError::Io {
+                origin: source.into(),
+                message: "no such file".into(),
+            })
         } else {
-            match find_preset(source) {
-                Ok((name, text)) => Self::from_layer(Layer::Preset { name, text }, edits),
-                Err(_) if source.ends_with(".toml") || source.contains('/') => {
-                    Err(ScenarioError::Io {
-                        origin: source.into(),
-                        message: "no such file".into(),
-                    })
-                }
-                Err(unknown) => Err(unknown),
-            }
+            Err(unknown)
         }
     }
 

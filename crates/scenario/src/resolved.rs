@@ -137,6 +137,19 @@ impl Load {
         }
     }
 
+    /// The largest |M5| the law reaches (N m); an external load's is an
+    /// input, checked where it is set (0 here).
+    pub fn peak(&self) -> f64 {
+        match *self {
+            Load::Constant { torque } => torque.abs(),
+            Load::Linear { mean, .. } => 2.0 * mean.abs(),
+            Load::Sine {
+                mean, amplitude, ..
+            } => mean.abs() + amplitude.abs(),
+            Load::External => 0.0,
+        }
+    }
+
     /// The law's mean over the run (N m); an external load's is taken as 0.
     pub fn mean(&self) -> f64 {
         match *self {
@@ -252,6 +265,43 @@ pub struct ResolvedDrive {
     pub load: Load,
     /// Run length and output.
     pub run: ResolvedRun,
+    /// The largest torque at the load the mesh model holds.
+    pub torque_limit: TorqueLimit,
+}
+
+/// The largest torque at the load a drive can be asked to carry, and the pair
+/// that sets it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TorqueLimit {
+    /// Torque at the load (N m).
+    pub torque: f64,
+    /// Pair 1 or 2.
+    pub pair: usize,
+}
+
+/// The torque at the load at which a pair's static mesh deflection `F / k_mean`
+/// reaches one module. A real gear breaks long before (its tooth root at some
+/// hundredth of it); the model's contact law, which lets teeth overlap
+/// linearly, means nothing beyond. Torques are refused there, so that no
+/// accepted value drives the states to overflow.
+pub fn torque_limit(geometry: &DriveGeometry, stiffness: &[MeshStiffness; 2]) -> TorqueLimit {
+    let [p1, p2] = &geometry.pairs;
+    // Pair 2's force acts on gear 4 (the load's shaft); pair 1's on gear 2,
+    // whose torque reaches the load times the second stage's ratio.
+    let levers = [p1.wheel.base_radius * p2.ratio, p2.wheel.base_radius];
+    let [t1, t2] =
+        [0, 1].map(|i| stiffness[i].mean() * geometry.pairs[i].design.module * levers[i]);
+    if t1 <= t2 {
+        TorqueLimit {
+            torque: t1,
+            pair: 1,
+        }
+    } else {
+        TorqueLimit {
+            torque: t2,
+            pair: 2,
+        }
+    }
 }
 
 impl Scenario {
@@ -353,6 +403,34 @@ impl Scenario {
             None => Shaping::default(),
             Some(spec) => self.shaping(&geometry, spec)?,
         };
+        let limit = torque_limit(&geometry, &stiffness);
+        let ratio = geometry.pairs[0].ratio * geometry.pairs[1].ratio;
+        let shaped = shaping.waves.iter().map(|w| w.amplitude.abs()).sum::<f64>();
+        let mean_drive = match drive {
+            DriveLaw::Torque { torque, .. } => torque.abs(),
+            _ => 0.0,
+        };
+        let peaks = [
+            ("load.torque", load.peak(), "the load's peak torque"),
+            (
+                "drive",
+                (mean_drive + shaped) * ratio,
+                "the motor's peak torque times the ratio",
+            ),
+        ];
+        for (key, peak, what) in peaks {
+            if peak.is_nan() || peak > limit.torque {
+                return Err(self.locate(ScenarioError::Design {
+                    key: key.into(),
+                    message: format!(
+                        "{what}, {peak:e} N m at the load, is beyond the \
+                         {:.4e} N m at which pair {}'s static mesh deflection F / k_mean would exceed one \
+                         module: the teeth would pass through each other, outside any model of a mesh",
+                        limit.torque, limit.pair
+                    ),
+                }));
+            }
+        }
         Ok(ResolvedDrive {
             geometry,
             stiffness,
@@ -368,6 +446,7 @@ impl Scenario {
             shaping,
             load,
             run,
+            torque_limit: limit,
         })
     }
 

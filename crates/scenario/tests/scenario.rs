@@ -438,3 +438,41 @@ fn a_phase_locked_to_no_harmonic_is_an_error() {
         "{e}"
     );
 }
+
+/// A torque beyond the one that would push the teeth a module into each
+/// other is refused, naming the law and the limit; the paper's loads are far
+/// inside it.
+#[test]
+fn torques_beyond_the_mesh_model_are_refused() {
+    let paper = Scenario::preset("paper-baseline").unwrap();
+    let r = paper.resolve().unwrap();
+    let stiffness = [0, 1].map(|i| paper.pair_stiffness(&r.geometry, i).unwrap().mesh);
+    let limit = spurdyn_scenario::resolved::torque_limit(&r.geometry, &stiffness);
+    assert!(limit.torque > 1000.0 * 0.25, "{limit:?}");
+    for (key, value) in [
+        ("load.torque.torque_nm", 1e300),
+        ("load.torque.torque_nm", -1e50),
+        ("load.torque.torque_nm", 1e6),
+    ] {
+        let e = Scenario::load("paper-baseline", &[Edit::new(key, value)])
+            .unwrap()
+            .resolve()
+            .unwrap_err();
+        assert_eq!(e.key(), Some("load.torque"), "{e}");
+        assert!(e.to_string().contains("one module"), "{e}");
+    }
+    let drive = Value::kind("torque", &[("torque_nm", 1e12.into())]);
+    let e = Scenario::load("paper-baseline", &[Edit::new("drive", drive)])
+        .unwrap()
+        .resolve()
+        .unwrap_err();
+    assert_eq!(e.key(), Some("drive"), "{e}");
+    // Just inside is accepted.
+    let inside = Edit::new("load.torque.torque_nm", 0.99 * limit.torque);
+    assert!(
+        Scenario::load("paper-baseline", &[inside])
+            .unwrap()
+            .resolve()
+            .is_ok()
+    );
+}

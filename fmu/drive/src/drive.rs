@@ -243,6 +243,45 @@ fn inputs(values: &Values) -> Inputs {
     }
 }
 
+/// Fastest speed reference accepted (rad/s): the scenario's 1000 rev/s.
+const MAX_OMEGA_REF: f64 = std::f64::consts::TAU * 1000.0;
+
+/// Checks the inputs the run will use against the drive's ranges: the
+/// scenario's speed range and the torque at which the mesh model ends
+/// ([`DriveParams::torque_limit`]), so an absurd input is an error naming it,
+/// not an endless or meaningless step.
+fn check_inputs(p: &DriveParams, inputs: &Inputs) -> Result<(), String> {
+    let limit = p.torque_limit.torque;
+    let checks = [
+        (
+            "omega_ref",
+            inputs.omega_ref,
+            MAX_OMEGA_REF,
+            "rad/s (1000 rev/s)",
+        ),
+        (
+            "motor_torque",
+            inputs.motor_torque,
+            limit / p.ratios[2],
+            "N m (where the meshes would deflect a module)",
+        ),
+        (
+            "load_torque",
+            inputs.load_torque,
+            limit,
+            "N m (where the meshes would deflect a module)",
+        ),
+    ];
+    for (name, value, max, unit) in checks {
+        if value.is_nan() || value.abs() > max {
+            return Err(format!(
+                "{name} = {value} is out of range: allowed -{max:.6e} to {max:.6e} {unit}"
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Writes the outputs of the run's current point: each output reads its
 /// channel (the declarations in [`crate::variables`] take the names from
 /// the channel table, so every output has one).
@@ -295,6 +334,7 @@ impl CoSimModel for DriveFmu {
             Some(run) if run.overrides == overrides => run.simulation.shared_params(),
             _ => overrides.params()?,
         };
+        check_inputs(&params, &inputs(values))?;
         let simulation = Simulation::at_equilibrium(
             params,
             overrides.integrator.kind(),
@@ -315,7 +355,9 @@ impl CoSimModel for DriveFmu {
             .as_mut()
             .ok_or_else(|| StepError::Error("the drive is not initialised".into()))?;
         let simulation = &mut run.simulation;
-        simulation.set_inputs(inputs(values));
+        let now = inputs(values);
+        check_inputs(simulation.params(), &now).map_err(StepError::Error)?;
+        simulation.set_inputs(now);
         let result = simulation.advance_to(t + h);
         write_outputs(simulation, values);
         result.map_err(|e| StepError::Discard {
@@ -493,6 +535,51 @@ mod tests {
         v.set(DRIVE_MODE, 2);
         let e = Overrides::from_values(&v).unwrap_err();
         assert!(e.starts_with("shaping_amplitude:"), "{e}");
+    }
+
+    #[test]
+    fn absurd_inputs_and_torques_are_refused_by_name() {
+        let p = paper();
+        let nominal = Inputs::nominal(&p);
+        assert!(check_inputs(&p, &nominal).is_ok());
+        for (name, inputs) in [
+            (
+                "omega_ref",
+                Inputs {
+                    omega_ref: 1e12,
+                    ..nominal
+                },
+            ),
+            (
+                "motor_torque",
+                Inputs {
+                    motor_torque: 1e12,
+                    ..nominal
+                },
+            ),
+            (
+                "load_torque",
+                Inputs {
+                    load_torque: -1e300,
+                    ..nominal
+                },
+            ),
+            (
+                "load_torque",
+                Inputs {
+                    load_torque: f64::NAN,
+                    ..nominal
+                },
+            ),
+        ] {
+            let e = check_inputs(&p, &inputs).unwrap_err();
+            assert!(e.starts_with(&format!("{name} = ")), "{e}");
+        }
+        // The parameters: a default load of 1e300 N m is the scenario's error.
+        let mut v = Values::new(TABLE);
+        v.set(DEFAULT_LOAD_TORQUE, 1e300);
+        let e = Overrides::from_values(&v).unwrap().params().unwrap_err();
+        assert!(e.contains("load.torque") && e.contains("one module"), "{e}");
     }
 
     #[test]
