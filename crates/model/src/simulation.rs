@@ -187,9 +187,23 @@ impl Simulation {
         }
     }
 
-    /// A run continuing from a saved state.
-    pub fn restore(params: Arc<DriveParams>, state: SimulationState) -> Self {
-        Self { params, state }
+    /// A run continuing from a saved state; a state that does not hold
+    /// together (non-finite numbers, sizes, another drive) is refused.
+    pub fn restore(params: Arc<DriveParams>, state: SimulationState) -> Result<Self, String> {
+        super::integrator::finite(
+            "inputs",
+            [
+                &state.inputs.motor_torque,
+                &state.inputs.load_torque,
+                &state.inputs.omega_ref,
+            ],
+        )?;
+        match &state.integrator {
+            Integrator::Reference(i) => i.check(params.as_ref()),
+            Integrator::Fast(i) => i.check(&params),
+        }
+        .map_err(|e| format!("a restored state is refused: {e}"))?;
+        Ok(Self { params, state })
     }
 
     /// The state to save.

@@ -33,7 +33,7 @@ fn split_and_restore(kind: IntegratorKind) {
     let saved = serde_json::to_string(&first.save()).unwrap();
     drop(first);
     let state: SimulationState = serde_json::from_str(&saved).unwrap();
-    let mut second = Simulation::restore(p, state);
+    let mut second = Simulation::restore(p, state).unwrap();
     split.extend(run_to(&mut second, 0.02, 1e-3));
 
     assert_eq!(full.len(), split.len());
@@ -215,5 +215,46 @@ fn a_run_may_start_at_any_time() {
             sa.lte_rad,
             sb.lte_rad
         );
+    }
+}
+
+/// A saved state altered after the fact is refused with what is wrong, for
+/// both integrators, instead of being integrated (or panicking in a solve).
+#[test]
+fn an_altered_saved_state_is_refused() {
+    let p = params("paper-baseline", &[]);
+    for (kind, name) in [
+        (IntegratorKind::Fast, "fast"),
+        (IntegratorKind::REFERENCE, "reference"),
+    ] {
+        let mut sim = Simulation::new(p.clone(), kind);
+        run_to(&mut sim, 0.005, 1e-3);
+        let saved = serde_json::to_value(sim.save()).unwrap();
+        let restore = |v: &serde_json::Value| {
+            let state: SimulationState = serde_json::from_value(v.clone()).unwrap();
+            Simulation::restore(p.clone(), state).map(|_| ())
+        };
+        assert_eq!(restore(&saved), Ok(()));
+        let mut moved = saved.clone();
+        moved["integrator"][name]["y"][3] = serde_json::json!(0.123);
+        let e = restore(&moved).unwrap_err();
+        assert!(e.contains("stored derivative"), "{name}: {e}");
+        // Inputs the stored derivative was not computed with.
+        let mut input = saved.clone();
+        input["integrator"][name]["inputs"]["omega_ref"] = serde_json::json!(1e3);
+        assert!(
+            restore(&input).unwrap_err().contains("stored derivative"),
+            "{name}"
+        );
+        if name == "fast" {
+            let mut pivot = saved.clone();
+            pivot["integrator"][name]["current"]["pivot"][0] = serde_json::json!(99);
+            let e = restore(&pivot).unwrap_err();
+            assert!(e.contains("pivot"), "{e}");
+            let mut short = saved.clone();
+            short["integrator"][name]["jacobian"] = serde_json::json!([0.0]);
+            let e = restore(&short).unwrap_err();
+            assert!(e.contains("Jacobian has 1 entries"), "{e}");
+        }
     }
 }

@@ -382,7 +382,7 @@ impl CoSimModel for DriveFmu {
                 };
                 Some(Run {
                     overrides: overrides.clone(),
-                    simulation: Simulation::restore(params, saved.clone()),
+                    simulation: Simulation::restore(params, saved.clone())?,
                 })
             }
             _ => None,

@@ -95,6 +95,25 @@ pub struct Dopri5<const N: usize = STATES, I = Inputs> {
 }
 
 impl<const N: usize, I: Copy + PartialEq> Dopri5<N, I> {
+    /// Checks a restored integrator against `system`: finite numbers, a
+    /// positive step and tolerances, and the stored derivative the system's.
+    pub fn check<S: Dynamics<N, Inputs = I>>(&self, system: &S) -> Result<(), String> {
+        super::finite("t", [&self.t])?;
+        super::finite("y", &self.y)?;
+        super::finite("k1", &self.k1)?;
+        super::finite("atol", &self.atol)?;
+        let positive = [self.h, self.rtol];
+        if !(positive.iter().all(|v| v.is_finite() && *v > 0.0) && self.error_old.is_finite()) {
+            return Err("step, relative tolerance or error norm out of range".into());
+        }
+        if self.atol.iter().any(|a| *a <= 0.0) {
+            return Err("an absolute tolerance is not positive".into());
+        }
+        let mut fresh = [0.0; N];
+        system.derivative(&self.y, &self.inputs, &mut fresh);
+        super::same_derivative(&self.k1, &fresh)
+    }
+
     /// Starts `system` at `(t, y)`; `tolerance_scale` multiplies every tolerance.
     pub fn new<S: Dynamics<N, Inputs = I>>(
         system: &S,

@@ -212,3 +212,34 @@ impl Track {
         Some(hi)
     }
 }
+
+/// `Err` naming `what` unless every value is finite: a restored state is
+/// checked like a parameter before any arithmetic touches it.
+pub(crate) fn finite<'a>(
+    what: &str,
+    values: impl IntoIterator<Item = &'a f64>,
+) -> Result<(), String> {
+    match values.into_iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(format!("{what}[{i}] is not a finite number")),
+    }
+}
+
+/// `Err` unless the stored derivative is, bit for bit, the one the system
+/// gives at the stored state: the invariant a first-same-as-last or
+/// Rosenbrock step relies on, and a check that state, inputs and parameters
+/// belong together.
+pub(crate) fn same_derivative<const N: usize>(
+    stored: &[f64; N],
+    fresh: &[f64; N],
+) -> Result<(), String> {
+    if stored
+        .iter()
+        .zip(fresh)
+        .all(|(a, b)| a.to_bits() == b.to_bits())
+    {
+        Ok(())
+    } else {
+        Err("the stored derivative is not the system's at the stored state (another drive, or an altered state)".into())
+    }
+}

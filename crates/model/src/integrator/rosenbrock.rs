@@ -84,6 +84,24 @@ struct Factorization {
 }
 
 impl Factorization {
+    /// Checks a restored factorisation: finite entries, pivots in range, a
+    /// positive step when there is one.
+    fn check(&self) -> Result<(), String> {
+        super::finite("lu", self.lu.iter().flatten())?;
+        super::finite("gh_k", self.gh_k.iter().flatten())?;
+        super::finite("gh_s", self.gh_s.iter().flatten())?;
+        super::finite("across", self.across.iter().flatten())?;
+        if self.pivot.iter().any(|&p| p >= NV) {
+            return Err("a pivot index is out of range".into());
+        }
+        match self.h {
+            Some(h) if !(h.is_finite() && h > 0.0) => {
+                Err(format!("factorised step {h} is not positive"))
+            }
+            _ => Ok(()),
+        }
+    }
+
     const EMPTY: Self = Self {
         h: None,
         lu: [[0.0; NV]; NV],
@@ -200,6 +218,27 @@ pub struct Ros2 {
 }
 
 impl Ros2 {
+    /// Checks a restored integrator against `params`: finite numbers, sizes,
+    /// the factorisations, and the stored derivative the drive's.
+    pub fn check(&self, params: &DriveParams) -> Result<(), String> {
+        super::finite("t", [&self.t, &self.fine_until])?;
+        super::finite("y", &self.y)?;
+        super::finite("f", &self.f)?;
+        if self.jacobian.len() != STATES * STATES {
+            return Err(format!(
+                "the Jacobian has {} entries, not {}",
+                self.jacobian.len(),
+                STATES * STATES
+            ));
+        }
+        super::finite("jacobian", &self.jacobian)?;
+        self.current.check()?;
+        self.spare.check()?;
+        let mut fresh = [0.0; STATES];
+        params.derivative(&self.y, &self.inputs, &mut fresh);
+        super::same_derivative(&self.f, &fresh)
+    }
+
     /// Starts at `(t, y)`.
     pub fn new(params: &DriveParams, t: f64, y: State, inputs: Inputs) -> Self {
         let mut f = [0.0; STATES];
