@@ -255,7 +255,9 @@ impl<const N: usize, I: Copy + PartialEq> Dopri5<N, I> {
             system.derivative(&self.y, &self.inputs, &mut self.k1);
             self.track.stats.rhs_evaluations += 1;
         }
+        let mut budget = super::Budget::new(self.t, t_target);
         while let Some(remaining) = super::time_left(&mut self.t, t_target) {
+            budget.spend(self.t)?;
             let truncated = self.h >= remaining;
             let h = if truncated { remaining } else { self.h };
             if h <= 1e-15 * self.t.abs().max(1.0) {

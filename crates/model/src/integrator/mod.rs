@@ -91,6 +91,46 @@ pub(crate) fn time_left(t: &mut f64, target: f64) -> Option<f64> {
     Some(remaining)
 }
 
+/// The work one `advance_to` may do: [`Budget::PER_SECOND`] steps per simulated
+/// second plus [`Budget::BASE`]. The rattling paper drive takes 0.44 M steps per
+/// simulated second on the reference integrator and at most 0.2 M (all fine
+/// steps) on the fast one; a run needing ten times that is not converging to
+/// anything worth waiting for, so it ends with an error naming the cause.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Budget {
+    left: u64,
+    taken: u64,
+}
+
+impl Budget {
+    /// Steps allowed per simulated second.
+    pub const PER_SECOND: f64 = 5e6;
+    /// Steps allowed in any call, however short.
+    pub const BASE: u64 = 100_000;
+
+    /// The budget of advancing from `from` to `to` (s).
+    pub fn new(from: f64, to: f64) -> Self {
+        let span = (to - from).max(0.0);
+        Self {
+            left: Self::BASE.saturating_add((Self::PER_SECOND * span).min(1e18) as u64),
+            taken: 0,
+        }
+    }
+
+    /// Takes one step at time `t`, or the error once the budget is spent.
+    pub fn spend(&mut self, t: f64) -> Result<(), IntegrationError> {
+        if self.taken >= self.left {
+            return Err(IntegrationError::Budget {
+                t,
+                steps: self.taken,
+                per_second: Self::PER_SECOND,
+            });
+        }
+        self.taken += 1;
+        Ok(())
+    }
+}
+
 /// Counters of an integration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct Stats {
@@ -122,6 +162,18 @@ pub enum IntegrationError {
         t: f64,
         /// Step (s).
         h: f64,
+    },
+    /// More steps than [`Budget`] allows for the span asked for.
+    #[error(
+        "work budget exhausted at t = {t} s: {steps} steps for this span (at most {per_second:e} per simulated second); a contact chattering without end, or inputs far outside the drive's range?"
+    )]
+    Budget {
+        /// Time reached (s).
+        t: f64,
+        /// Steps taken in this call.
+        steps: u64,
+        /// The budget's rate (steps per simulated second).
+        per_second: f64,
     },
     /// NaN or infinity in the state.
     #[error("the state became non-finite at t = {t} s")]
@@ -241,5 +293,36 @@ pub(crate) fn same_derivative<const N: usize>(
         Ok(())
     } else {
         Err("the stored derivative is not the system's at the stored state (another drive, or an altered state)".into())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_budget_allows_its_steps_and_then_names_itself() {
+        let mut budget = Budget::new(1.0, 1.0);
+        let allowed = Budget::BASE;
+        for _ in 0..allowed {
+            budget.spend(1.0).unwrap();
+        }
+        let e = budget.spend(1.0005).unwrap_err();
+        assert_eq!(
+            e,
+            IntegrationError::Budget {
+                t: 1.0005,
+                steps: allowed,
+                per_second: Budget::PER_SECOND
+            }
+        );
+        assert!(
+            e.to_string()
+                .contains("work budget exhausted at t = 1.0005 s")
+        );
+        // A second allows its rate on top; a span of any length stays
+        // representable.
+        assert_eq!(Budget::new(0.0, 1.0).left, Budget::BASE + 5_000_000);
+        assert!(Budget::new(0.0, 1e300).spend(0.0).is_ok());
     }
 }

@@ -337,7 +337,9 @@ impl Ros2 {
             self.track.stats.rhs_evaluations += 1;
             self.jacobian_age = u32::MAX;
         }
+        let mut budget = super::Budget::new(self.t, t_target);
         while let Some(remaining) = super::time_left(&mut self.t, t_target) {
+            budget.spend(self.t)?;
             let step = if self.t < self.fine_until {
                 FINE_STEP
             } else {
