@@ -65,6 +65,9 @@ pub struct CompareArgs {
     /// Keep the rows already in --out and run only the missing cases.
     #[arg(long)]
     resume: bool,
+    /// Delete the files of other batches in DIR/a and DIR/b before running.
+    #[arg(long, conflicts_with = "resume")]
+    force: bool,
     /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
@@ -331,6 +334,7 @@ pub fn run(args: &CompareArgs) -> Result<String, String> {
     let execution = Execution {
         threads: args.threads,
         resume: args.resume,
+        force: args.force,
         quiet: args.quiet,
         stop_after: None,
     };

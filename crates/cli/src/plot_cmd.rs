@@ -824,6 +824,7 @@ mod tests {
         let execution = crate::batch::Execution {
             threads: Some(1),
             resume: false,
+            force: false,
             quiet: true,
             stop_after: None,
         };

@@ -37,6 +37,10 @@ pub struct BatchArgs {
     /// Keep the rows already in --out and run only the missing cases.
     #[arg(long)]
     pub resume: bool,
+    /// Delete the files of another batch in --out (batch.json, the rows
+    /// file, cases/, the batch's figures) before running.
+    #[arg(long, conflicts_with = "resume")]
+    pub force: bool,
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -57,6 +61,7 @@ impl BatchArgs {
         Ok(Execution {
             threads: self.threads,
             resume: self.resume,
+            force: self.force,
             quiet: self.quiet,
             stop_after: self.stop_after,
         })

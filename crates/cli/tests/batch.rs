@@ -494,3 +494,65 @@ fn compare_pairs_two_scenarios_over_seeds() {
     assert!(ste["correlation"].as_f64().unwrap().abs() <= 1.0);
     let _ = std::fs::remove_dir_all(&root);
 }
+
+/// The files and directories directly in `d`, sorted.
+fn listing(d: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn a_batch_directory_in_use_is_refused_naming_the_holder() {
+    let out = dir("locked");
+    std::fs::create_dir_all(&out).unwrap();
+    // Another batch holds the directory: the lock, as a running batch takes it.
+    let mut holder = std::fs::File::create(out.join(".lock")).unwrap();
+    std::io::Write::write_all(&mut holder, b"pid 4242: spurdyn sweep --param a\n").unwrap();
+    holder.lock().unwrap();
+    let err = fails(&strs(&seed_sweep("1:2:2", &out, &[])));
+    assert!(err.contains(&out.display().to_string()), "{err}");
+    assert!(err.contains("pid 4242"), "{err}");
+    assert!(!out.join("batch.json").exists(), "nothing written: {err}");
+    // Its process ends (or is killed): the system releases the lock, and the
+    // file left behind blocks nothing.
+    drop(holder);
+    ok(&strs(&seed_sweep("1:2:2", &out, &[])));
+    let lock = std::fs::read_to_string(out.join(".lock")).unwrap();
+    assert!(lock.starts_with("pid "), "{lock}");
+}
+
+#[test]
+fn another_batch_in_out_is_refused_and_force_clears_it() {
+    let out = dir("reused");
+    ok(&strs(&seed_sweep("1:3:3", &out, &[])));
+    // The same batch again is fine; another one is refused.
+    ok(&strs(&seed_sweep("1:3:3", &out, &[])));
+    let err = fails(&strs(&seed_sweep("1:2:2", &out, &[])));
+    assert!(
+        err.contains("--force") && err.contains("--resume") && err.contains("batch.json"),
+        "{err}"
+    );
+    assert_eq!(listing(&out.join("cases")).len(), 3, "nothing deleted");
+    // Any other files are refused too.
+    let other = dir("reused-other");
+    std::fs::create_dir_all(&other).unwrap();
+    std::fs::write(other.join("notes.txt"), "mine").unwrap();
+    let err = fails(&strs(&seed_sweep("1:2:2", &other, &[])));
+    assert!(
+        err.contains("notes.txt") && err.contains("--force"),
+        "{err}"
+    );
+    // --force deletes the old batch's files: no stale case is left.
+    ok(&strs(&seed_sweep("1:2:2", &out, &["--force"])));
+    assert_eq!(
+        listing(&out),
+        [".lock", "batch.json", "cases", "sweep.csv", "sweep.png"]
+    );
+    assert_eq!(listing(&out.join("cases")), ["case-0000", "case-0001"]);
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+}

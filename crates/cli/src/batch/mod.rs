@@ -10,6 +10,7 @@
 //! (scenario, overrides, seeds), so results do not depend on the thread count,
 //! the shard split or the machine.
 
+pub mod lock;
 pub mod manifest;
 pub mod rows;
 
@@ -30,6 +31,8 @@ pub struct Execution {
     pub threads: Option<usize>,
     /// Skip cases whose rows the directory already holds.
     pub resume: bool,
+    /// Delete the files of another batch in the directory first.
+    pub force: bool,
     /// No progress bar.
     pub quiet: bool,
     /// Stop after this many newly finished cases, as an interruption would
@@ -81,6 +84,88 @@ fn check_definition(manifest: &Manifest) -> Result<(), String> {
     ))
 }
 
+/// The files a batch writes in its directory (besides the lock), which
+/// `--force` deletes.
+const BATCH_FILES: &[&str] = &[
+    manifest::FILE,
+    "sweep.csv",
+    "montecarlo.csv",
+    "cases",
+    "sweep.png",
+    "histogram.png",
+    "statistics.json",
+];
+
+/// Makes `dir` (locked) this batch's: an empty directory or one of the same
+/// batch is used as it is; another batch's files or any other files are
+/// refused, unless `force`, which deletes the batch files first.
+fn claim(manifest: &Manifest, dir: &Path, force: bool) -> Result<(), String> {
+    let entries: Vec<String> = std::fs::read_dir(dir)
+        .and_then(|entries| {
+            entries
+                .map(|e| e.map(|e| e.file_name().to_string_lossy().into_owned()))
+                .collect()
+        })
+        .map_err(|e| format!("cannot read --out {}: {e}", dir.display()))?;
+    let mut others: Vec<&String> = entries.iter().filter(|e| *e != lock::FILE).collect();
+    if others.is_empty() || Manifest::read(dir).is_ok_and(|m| m == *manifest) {
+        return Ok(());
+    }
+    if !force {
+        others.sort();
+        let what = if dir.join(manifest::FILE).exists() {
+            format!("another batch (its {} differs)", manifest::FILE)
+        } else {
+            format!(
+                "files ({})",
+                others
+                    .iter()
+                    .take(3)
+                    .map(|s| s.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        };
+        return Err(format!(
+            "--out {} already holds {what}: use --resume to continue the same batch,              --force to delete the old batch's files ({}) first, or a new --out",
+            dir.display(),
+            BATCH_FILES.join(", ")
+        ));
+    }
+    for name in BATCH_FILES {
+        let path = dir.join(name);
+        let removed = if path.is_dir() {
+            std::fs::remove_dir_all(&path)
+        } else {
+            std::fs::remove_file(&path)
+        };
+        match removed {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(format!("--force: cannot delete {}: {e}", path.display()));
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// This process's command line, quoted for a POSIX shell where needed.
+pub fn command_line() -> String {
+    std::env::args()
+        .map(|a| {
+            if !a.is_empty()
+                && a.chars()
+                    .all(|c| c.is_ascii_alphanumeric() || "_-./:=,@%+".contains(c))
+            {
+                a
+            } else {
+                format!("'{}'", a.replace('\'', "'\\''"))
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 /// Runs `manifest` (this shard of it) into `dir`; returns the rows of the
 /// shard's cases, sorted. The rows file is complete and sorted afterwards.
 pub fn run(manifest: &Manifest, dir: &Path, execution: Execution) -> Result<Vec<Row>, String> {
@@ -88,6 +173,10 @@ pub fn run(manifest: &Manifest, dir: &Path, execution: Execution) -> Result<Vec<
     check_definition(manifest)?;
     std::fs::create_dir_all(dir)
         .map_err(|e| format!("cannot create --out {}: {e}", dir.display()))?;
+    let _lock = lock::DirLock::acquire(dir)?;
+    if !execution.resume {
+        claim(manifest, dir, execution.force)?;
+    }
     let mine = manifest.shard_cases();
     let file = RowFile::new(dir, manifest);
     let done = if execution.resume {
