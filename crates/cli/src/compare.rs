@@ -372,10 +372,7 @@ pub fn run(args: &CompareArgs) -> Result<String, String> {
         t_end_s: args.dynamic.t_end,
         metrics: metrics.clone(),
     };
-    let write = |file: &str, text: String| {
-        let path = args.out.join(file);
-        std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))
-    };
+    let write = |file: &str, text: String| crate::atomic::write(&args.out.join(file), text);
     write("compare.json", crate::to_json(&json)? + "\n")?;
     let mut csv = String::from(
         "metric,n,mean_a,std_a,mean_b,std_b,diff,diff_pct,ratio,ci95_low,ci95_high,correlation,verdict\n",

@@ -142,11 +142,14 @@ where
 pub fn write_heat_map(path: &Path, map: &HeatMap, option: &str) -> Result<(), String> {
     font()?;
     let size = (1000, 650);
-    match format_of(path, option)? {
-        Format::Png => draw(BitMapBackend::new(path, size).into_drawing_area(), map),
-        Format::Svg => draw(SVGBackend::new(path, size).into_drawing_area(), map),
-    }
-    .map_err(|e| format!("cannot write {}: {e}", path.display()))
+    let format = format_of(path, option)?;
+    crate::atomic::through(path, |temporary| {
+        match format {
+            Format::Png => draw(BitMapBackend::new(temporary, size).into_drawing_area(), map),
+            Format::Svg => draw(SVGBackend::new(temporary, size).into_drawing_area(), map),
+        }
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+    })
 }
 
 #[cfg(test)]

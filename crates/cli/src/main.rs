@@ -4,6 +4,7 @@
 //! JSON; `main` only parses arguments, prints, and turns errors into a message
 //! and a non-zero exit status (no panics on user input).
 
+mod atomic;
 mod batch;
 mod batch_charts;
 mod compare;

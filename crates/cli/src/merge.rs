@@ -31,12 +31,14 @@ fn copy_tree(from: &Path, to: &Path) -> Result<(), String> {
         if path.is_dir() {
             copy_tree(&path, &target)?;
         } else {
-            std::fs::copy(&path, &target).map_err(|e| {
-                format!(
-                    "cannot copy {} to {}: {e}",
-                    path.display(),
-                    target.display()
-                )
+            crate::atomic::through(&target, |temporary| {
+                std::fs::copy(&path, temporary).map(|_| ()).map_err(|e| {
+                    format!(
+                        "cannot copy {} to {}: {e}",
+                        path.display(),
+                        target.display()
+                    )
+                })
             })?;
         }
     }

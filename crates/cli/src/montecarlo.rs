@@ -128,8 +128,7 @@ pub fn finish(manifest: &Manifest, rows: &[Row], dir: &Path) -> Result<String, S
         })
         .collect();
     let path = dir.join("statistics.json");
-    std::fs::write(&path, crate::to_json(&by_metric)? + "\n")
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    crate::atomic::write(&path, crate::to_json(&by_metric)? + "\n")?;
     if let Some(s) = by_metric.get("lte_pp_arcsec") {
         let values: Vec<f64> = rows
             .iter()

@@ -251,19 +251,22 @@ pub fn write_line_chart(path: &Path, chart: &LineChart, option: &str) -> Result<
 /// format. `option` names the command-line option in errors.
 pub fn write_figure(path: &Path, figure: &Figure, option: &str) -> Result<(), String> {
     font()?;
-    match format_of(path, option)? {
-        Format::Png => draw_figure(
-            BitMapBackend::new(path, figure.size).into_drawing_area(),
-            figure,
-            Pen::SquareBrush,
-        ),
-        Format::Svg => draw_figure(
-            SVGBackend::new(path, figure.size).into_drawing_area(),
-            figure,
-            Pen::Stroke,
-        ),
-    }
-    .map_err(|e| format!("cannot write {}: {e}", path.display()))
+    let format = format_of(path, option)?;
+    crate::atomic::through(path, |temporary| {
+        match format {
+            Format::Png => draw_figure(
+                BitMapBackend::new(temporary, figure.size).into_drawing_area(),
+                figure,
+                Pen::SquareBrush,
+            ),
+            Format::Svg => draw_figure(
+                SVGBackend::new(temporary, figure.size).into_drawing_area(),
+                figure,
+                Pen::Stroke,
+            ),
+        }
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+    })
 }
 
 /// Reduces a curve to at most four points per pixel column: the first, the

@@ -2,7 +2,6 @@
 //! `montecarlo`: resolve, integrate (or solve the static TE), write the run's
 //! files (`timeseries.csv`, `summary.json`, the figures) and report metrics.
 
-use std::fmt::Write as _;
 use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
@@ -187,22 +186,22 @@ struct Counters {
 /// printed with `{}` (shortest round-trip text for reals, `1`/`0`/`-1` for
 /// the contact states).
 fn write_timeseries(path: &Path, samples: &[Sample]) -> Result<(), String> {
-    let mut out = String::with_capacity(200 * samples.len());
-    out.push_str(&channels::csv_header());
-    out.push('\n');
-    for s in samples {
-        for (i, c) in channels::csv_columns().enumerate() {
-            if i > 0 {
-                out.push(',');
+    crate::atomic::write_with(path, |out| {
+        writeln!(out, "{}", channels::csv_header())?;
+        for s in samples {
+            for (i, c) in channels::csv_columns().enumerate() {
+                if i > 0 {
+                    out.write_all(b",")?;
+                }
+                match c.value {
+                    Reading::Real(f) => write!(out, "{}", f(s))?,
+                    Reading::Integer(f) => write!(out, "{}", f(s))?,
+                }
             }
-            let _ = match c.value {
-                Reading::Real(f) => write!(out, "{}", f(s)),
-                Reading::Integer(f) => write!(out, "{}", f(s)),
-            };
+            out.write_all(b"\n")?;
         }
-        out.push('\n');
-    }
-    std::fs::write(path, out).map_err(|e| format!("cannot write {}: {e}", path.display()))
+        Ok(())
+    })
 }
 
 /// How the run figures are drawn and which files are written (`simulate`
@@ -288,7 +287,7 @@ pub fn write(
         counters,
     })?;
     let path = dir.join("summary.json");
-    std::fs::write(&path, json).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    crate::atomic::write(&path, json)?;
     if what == Write::All {
         crate::figures::write_run_figures(dir, p, &run.samples, &run.metrics, figures)?;
     }

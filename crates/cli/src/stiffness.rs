@@ -224,7 +224,7 @@ fn write_csv(path: &std::path::Path, samples: &[Sample], slots: usize) -> Result
         }
         out.push('\n');
     }
-    std::fs::write(path, out).map_err(|e| format!("cannot write --csv {}: {e}", path.display()))
+    crate::atomic::write(path, out).map_err(|e| format!("--csv: {e}"))
 }
 
 fn plot(path: &std::path::Path, samples: &[Sample], slots: usize, pair: u8) -> Result<(), String> {

@@ -160,10 +160,8 @@ impl Manifest {
 
     /// Writes `dir/batch.json`.
     pub fn write(&self, dir: &Path) -> Result<(), String> {
-        let path = dir.join(FILE);
         let text = crate::to_json(self)?;
-        std::fs::write(&path, text + "\n")
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))
+        crate::atomic::write(&dir.join(FILE), text + "\n")
     }
 
     /// Reads `dir/batch.json`.

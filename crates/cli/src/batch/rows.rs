@@ -230,7 +230,7 @@ impl RowFile {
 
     /// Starts an empty file (header only).
     pub fn start(&self) -> Result<(), String> {
-        std::fs::write(&self.path, &self.header).map_err(|e| self.fail(e))
+        crate::atomic::write(&self.path, &self.header)
     }
 
     /// Appends one row in a single write.
@@ -256,15 +256,13 @@ impl RowFile {
     }
 
     /// Writes `rows` (sorted) as the whole file, through a temporary file so
-    /// that an interruption leaves either the old or the new file.
+    /// that an interruption or a full disk leaves either the old or the new file.
     pub fn rewrite_sorted(&self, rows: &[Row]) -> Result<(), String> {
         let mut text = self.header.clone();
         for row in rows {
             text.push_str(&row.line());
         }
-        let temporary = self.path.with_extension("csv.tmp");
-        std::fs::write(&temporary, text).map_err(|e| self.fail(e))?;
-        std::fs::rename(&temporary, &self.path).map_err(|e| self.fail(e))
+        crate::atomic::write(&self.path, text)
     }
 }
 

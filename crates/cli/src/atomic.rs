@@ -1,0 +1,125 @@
+//! Result files written whole or not at all: each is written to a temporary
+//! name in its own directory and renamed into place only once complete, so a
+//! full disk or an interruption leaves the old file or none, never a torn
+//! one; the temporary is removed when the write fails.
+
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// A temporary name next to `path`, unique in this process, with `path`'s
+/// extension (a figure's format follows it).
+fn temporary(path: &Path) -> PathBuf {
+    static NEXT: AtomicU64 = AtomicU64::new(0);
+    let name = path.file_name().unwrap_or_default().to_string_lossy();
+    let ext = path
+        .extension()
+        .map(|e| format!(".{}", e.to_string_lossy()))
+        .unwrap_or_default();
+    path.with_file_name(format!(
+        ".{name}.{}-{}.tmp{ext}",
+        std::process::id(),
+        NEXT.fetch_add(1, Ordering::Relaxed)
+    ))
+}
+
+/// Writes `path` through `make`, which writes the file at the temporary path
+/// it is given; renames it into place if `make` succeeds, removes it if not.
+pub fn through(path: &Path, make: impl FnOnce(&Path) -> Result<(), String>) -> Result<(), String> {
+    let temporary = temporary(path);
+    let result = make(&temporary).and_then(|()| {
+        std::fs::rename(&temporary, path)
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))
+    });
+    if result.is_err() {
+        let _ = std::fs::remove_file(&temporary);
+    }
+    result
+}
+
+/// Writes `path` with what `fill` writes (buffered).
+pub fn write_with(
+    path: &Path,
+    fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), String> {
+    through(path, |temporary| {
+        let written = || -> std::io::Result<()> {
+            let mut out = BufWriter::new(std::fs::File::create(temporary)?);
+            fill(&mut out)?;
+            out.flush()
+        };
+        written().map_err(|e| format!("cannot write {}: {e}", path.display()))
+    })
+}
+
+/// Writes `bytes` as `path`.
+pub fn write(path: &Path, bytes: impl AsRef<[u8]>) -> Result<(), String> {
+    write_with(path, |out| out.write_all(bytes.as_ref()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fresh(name: &str) -> PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("spurdyn-atomic-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn listing(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+
+    /// Writes half a file, then fails as a full disk does.
+    fn full_disk(out: &mut dyn Write) -> std::io::Result<()> {
+        out.write_all(&[b'x'; 100_000])?;
+        Err(std::io::Error::new(
+            std::io::ErrorKind::StorageFull,
+            "No space left on device",
+        ))
+    }
+
+    #[test]
+    fn a_failed_write_leaves_no_partial_file_and_no_temporary() {
+        let dir = fresh("fail");
+        let path = dir.join("timeseries.csv");
+        let e = write_with(&path, full_disk).unwrap_err();
+        assert!(
+            e.contains("timeseries.csv") && e.contains("No space"),
+            "{e}"
+        );
+        assert!(listing(&dir).is_empty(), "{:?}", listing(&dir));
+        // Over an existing file: the old one is kept whole.
+        write(&path, "old\n").unwrap();
+        write_with(&path, full_disk).unwrap_err();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "old\n");
+        assert_eq!(listing(&dir), ["timeseries.csv"]);
+        // A figure drawn at the temporary path, failing half-way.
+        let e = through(&dir.join("lte.png"), |t| {
+            assert_eq!(t.extension().unwrap(), "png");
+            std::fs::write(t, b"\x89PNG half").unwrap();
+            Err("cannot draw".into())
+        })
+        .unwrap_err();
+        assert_eq!(e, "cannot draw");
+        assert_eq!(listing(&dir), ["timeseries.csv"]);
+    }
+
+    #[test]
+    fn a_complete_write_replaces_the_file() {
+        let dir = fresh("ok");
+        let path = dir.join("summary.json");
+        write(&path, "1").unwrap();
+        write(&path, "2").unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "2");
+        assert_eq!(listing(&dir), ["summary.json"]);
+    }
+}
