@@ -131,7 +131,12 @@ fn main() -> ExitCode {
         }
         Err(message) => {
             eprintln!("error: {message}");
-            ExitCode::FAILURE
+            if batch::interrupted() {
+                // 128 + SIGINT, as the shell reports a process ended by Ctrl-C.
+                ExitCode::from(130)
+            } else {
+                ExitCode::FAILURE
+            }
         }
     }
 }

@@ -396,12 +396,13 @@ fn monte_carlo_rows_are_the_directly_computed_kinematic_te() {
 
 #[test]
 fn ctrl_c_keeps_the_finished_rows_and_resume_completes_them() {
-    // A real interruption: SIGINT once two cases have finished, then --resume.
+    // A real interruption: SIGINT once two cases have finished, then the
+    // --resume command the message gives, run as printed.
     let (interrupted, whole) = (dir("sigint"), dir("sigint-whole"));
     let args = |out: &Path, extra: &[&str]| seed_sweep("1:24:24", out, extra);
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_spurdyn"))
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_spurdyn"))
         .args(args(&interrupted, &[]))
-        .stderr(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
     let rows = |d: &Path| {
@@ -418,14 +419,24 @@ fn ctrl_c_keeps_the_finished_rows_and_resume_completes_them() {
         .status()
         .unwrap();
     assert!(status.success());
-    let exit = child.wait().unwrap();
+    let exit = child.wait_with_output().unwrap();
     let kept = rows(&interrupted);
     assert!(kept >= 2, "{kept} rows kept");
+    assert!(kept < 24, "the signal came after all 24 cases finished");
+    let message = stderr(&exit);
+    assert_eq!(exit.status.code(), Some(130), "{message}");
+    assert_eq!(message.lines().count(), 1, "{message}");
     assert!(
-        !exit.success(),
-        "the signal came after all 24 cases finished"
+        message.contains(&format!("{kept} of 24 cases")),
+        "{message}"
     );
-    ok(&strs(&args(&interrupted, &["--resume"])));
+    let (_, resume) = message.trim().split_once("continue with: ").unwrap();
+    assert!(resume.ends_with(" --resume"), "{message}");
+    let resumed = std::process::Command::new("sh")
+        .args(["-c", resume])
+        .output()
+        .unwrap();
+    assert!(resumed.status.success(), "{resume}: {}", stderr(&resumed));
     ok(&strs(&args(&whole, &[])));
     assert_eq!(
         read(&interrupted.join("sweep.csv")),

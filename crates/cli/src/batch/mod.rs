@@ -15,7 +15,8 @@ pub mod manifest;
 pub mod rows;
 
 use std::path::Path;
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Mutex, OnceLock};
 
 use rayon::prelude::*;
 
@@ -38,6 +39,31 @@ pub struct Execution {
     /// Stop after this many newly finished cases, as an interruption would
     /// (hidden option for the resume tests).
     pub stop_after: Option<usize>,
+}
+
+/// Set by Ctrl-C (SIGINT) during a batch: the workers take no new case.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// Whether Ctrl-C stopped a batch (`main` then exits with status 130).
+pub fn interrupted() -> bool {
+    INTERRUPTED.load(Ordering::SeqCst)
+}
+
+/// Catches Ctrl-C for the rest of the process: the first stops the batch
+/// after the cases being run, a second one ends the process at once.
+fn catch_ctrl_c() -> Result<(), String> {
+    static CAUGHT: OnceLock<Result<(), String>> = OnceLock::new();
+    CAUGHT
+        .get_or_init(|| {
+            ctrlc::set_handler(|| {
+                if INTERRUPTED.swap(true, Ordering::SeqCst) {
+                    eprintln!("\ninterrupted again: stopping now");
+                    std::process::exit(130);
+                }
+            })
+            .map_err(|e| format!("cannot catch Ctrl-C: {e}"))
+        })
+        .clone()
 }
 
 /// Runs one case: its outputs under `dir/cases/<id>/` and its row.
@@ -174,6 +200,7 @@ pub fn run(manifest: &Manifest, dir: &Path, execution: Execution) -> Result<Vec<
     std::fs::create_dir_all(dir)
         .map_err(|e| format!("cannot create --out {}: {e}", dir.display()))?;
     let _lock = lock::DirLock::acquire(dir)?;
+    catch_ctrl_c()?;
     if !execution.resume {
         claim(manifest, dir, execution.force)?;
     }
@@ -197,12 +224,13 @@ pub fn run(manifest: &Manifest, dir: &Path, execution: Execution) -> Result<Vec<
         .collect();
     let file = Mutex::new(file);
     let progress = Progress::cases(todo.len(), execution.quiet);
-    let finished = std::sync::atomic::AtomicUsize::new(0);
+    let finished = AtomicUsize::new(0);
     let work = || {
         todo.par_iter().try_for_each(|case| {
-            if execution
-                .stop_after
-                .is_some_and(|n| finished.load(std::sync::atomic::Ordering::SeqCst) >= n)
+            if interrupted()
+                || execution
+                    .stop_after
+                    .is_some_and(|n| finished.load(Ordering::SeqCst) >= n)
             {
                 return Err("stopped".to_string());
             }
@@ -210,7 +238,7 @@ pub fn run(manifest: &Manifest, dir: &Path, execution: Execution) -> Result<Vec<
             file.lock()
                 .map_err(|_| "the rows file lock was poisoned".to_string())?
                 .append(&row)?;
-            finished.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+            finished.fetch_add(1, Ordering::SeqCst);
             progress.case_done();
             Ok(())
         })
@@ -228,7 +256,16 @@ pub fn run(manifest: &Manifest, dir: &Path, execution: Execution) -> Result<Vec<
         .into_inner()
         .map_err(|_| "the rows file lock was poisoned".to_string())?;
     if let Err(e) = outcome {
-        return Err(if e == "stopped" {
+        return Err(if e == "stopped" && interrupted() {
+            let resume = if execution.resume { "" } else { " --resume" };
+            format!(
+                "interrupted: {} of {} cases are kept in {}; continue with: {}{resume}",
+                done.len() + finished.into_inner(),
+                mine.len(),
+                dir.join(manifest.kind.rows_file()).display(),
+                command_line()
+            )
+        } else if e == "stopped" {
             format!(
                 "stopped after {} cases as asked (--stop-after); --resume continues",
                 finished.into_inner()
