@@ -65,6 +65,9 @@ pub struct CompareArgs {
     /// Keep the rows already in --out and run only the missing cases.
     #[arg(long)]
     resume: bool,
+    /// Delete the files of other batches in DIR/a and DIR/b before running.
+    #[arg(long, conflicts_with = "resume")]
+    force: bool,
     /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
@@ -331,6 +334,7 @@ pub fn run(args: &CompareArgs) -> Result<String, String> {
     let execution = Execution {
         threads: args.threads,
         resume: args.resume,
+        force: args.force,
         quiet: args.quiet,
         stop_after: None,
     };
@@ -368,10 +372,7 @@ pub fn run(args: &CompareArgs) -> Result<String, String> {
         t_end_s: args.dynamic.t_end,
         metrics: metrics.clone(),
     };
-    let write = |file: &str, text: String| {
-        let path = args.out.join(file);
-        std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))
-    };
+    let write = |file: &str, text: String| crate::atomic::write(&args.out.join(file), text);
     write("compare.json", crate::to_json(&json)? + "\n")?;
     let mut csv = String::from(
         "metric,n,mean_a,std_a,mean_b,std_b,diff,diff_pct,ratio,ci95_low,ci95_high,correlation,verdict\n",

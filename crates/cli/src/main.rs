@@ -4,6 +4,7 @@
 //! JSON; `main` only parses arguments, prints, and turns errors into a message
 //! and a non-zero exit status (no panics on user input).
 
+mod atomic;
 mod batch;
 mod batch_charts;
 mod compare;
@@ -130,7 +131,12 @@ fn main() -> ExitCode {
         }
         Err(message) => {
             eprintln!("error: {message}");
-            ExitCode::FAILURE
+            if batch::interrupted() {
+                // 128 + SIGINT, as the shell reports a process ended by Ctrl-C.
+                ExitCode::from(130)
+            } else {
+                ExitCode::FAILURE
+            }
         }
     }
 }
