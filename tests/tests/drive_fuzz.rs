@@ -5,27 +5,20 @@
 
 use std::time::{Duration, Instant};
 
+use rand::{RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use spurdyn_fmi2::host::LogBook;
 use spurdyn_fmi2::{Causality, CoSimModel, Status, VarType};
 use spurdyn_fmu_drive::DriveFmu;
 use spurdyn_fmu_drive::variables::TABLE;
 use spurdyn_tests::{instantiate, load};
 
-/// A small deterministic generator (splitmix64): the fuzz is the same on
-/// every run and machine.
-struct Rng(u64);
+/// A seeded generator: the fuzz is the same on every run and machine.
+struct Rng(ChaCha8Rng);
 
 impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
     fn below(&mut self, n: u64) -> u64 {
-        self.next() % n
+        self.0.next_u64() % n
     }
 
     /// A finite number of any magnitude: sign, 10^(-300..300), mantissa.
@@ -61,7 +54,7 @@ fn set_one(fmu: &spurdyn_fmi2::host::HostInstance, rng: &mut Rng) -> Status {
 #[test]
 fn twenty_thousand_absurd_calls_neither_hang_nor_panic() {
     let fmu = load(DriveFmu::MODEL_IDENTIFIER).unwrap();
-    let mut rng = Rng(0x0bad_5eed);
+    let mut rng = Rng(ChaCha8Rng::seed_from_u64(0x0bad_5eed));
     let (mut calls, mut instances, mut refused) = (0usize, 0usize, 0usize);
     let bound = Duration::from_secs(5);
     while calls < 20_000 {

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{spurdyn, stderr};
+use common::{listing, spurdyn, stderr};
 
 use std::path::{Path, PathBuf};
 
@@ -504,16 +504,6 @@ fn compare_pairs_two_scenarios_over_seeds() {
     assert!(ratio > 1.0, "DTE/STE {ratio}");
     assert!(ste["correlation"].as_f64().unwrap().abs() <= 1.0);
     let _ = std::fs::remove_dir_all(&root);
-}
-
-/// The files and directories directly in `d`, sorted.
-fn listing(d: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(d)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
 }
 
 #[test]

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{spurdyn, stderr, stdout};
+use common::{listing, spurdyn, stderr, stdout};
 
 use std::io::Write;
 
@@ -432,16 +432,6 @@ fn modes_and_params_report_the_resolved_drive() {
     assert!(p["meshes"][0]["mean_stiffness_n_per_m"].as_f64().unwrap() > 1e7);
 }
 
-/// The files in `dir`, sorted.
-fn files_in(dir: &std::path::Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
-}
-
 /// `--write data` leaves the figures out, `--write summary` the time series
 /// too; a sweep's cases write what the sweep's `--write` says, and the
 /// summary is the same whatever else is written.
@@ -475,7 +465,7 @@ fn write_selects_the_files_of_a_run() {
             dir.to_str().unwrap(),
         ]);
         assert!(out.status.success(), "{}", stderr(&out));
-        assert_eq!(files_in(&dir), expected, "--write {what}");
+        assert_eq!(listing(&dir), expected, "--write {what}");
         summaries.push(std::fs::read_to_string(dir.join("summary.json")).unwrap());
     }
     assert!(summaries.windows(2).all(|w| w[0] == w[1]));
@@ -497,7 +487,7 @@ fn write_selects_the_files_of_a_run() {
     ]);
     assert!(out.status.success(), "{}", stderr(&out));
     for case in ["case-0000", "case-0001"] {
-        assert_eq!(files_in(&sweep.join("cases").join(case)), ["summary.json"]);
+        assert_eq!(listing(&sweep.join("cases").join(case)), ["summary.json"]);
     }
     let _ = std::fs::remove_dir_all(&root);
 }
