@@ -912,7 +912,7 @@ mod tests {
         assert_eq!(label("theta0_rad"), "motor angle theta0 (rad)");
         assert_eq!(
             label("contact1"),
-            "contact of pair 1 (1 drive, 0 open, -1 back)"
+            "contact of pair 1 (1 drive, 0 open, -1 back, 2 both)"
         );
         // Columns of other files: the name without the suffix, and the unit.
         assert_eq!(label("damping_n_s_per_m"), "damping (N s/m)");

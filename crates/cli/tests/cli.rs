@@ -350,10 +350,12 @@ fn summary_has_every_window_metric_for_both_presets() {
             "pair1_drive_flank",
             "pair1_separated",
             "pair1_back_flank",
+            "pair1_both_flanks",
             "pair1_contact_changes_per_s",
             "pair2_drive_flank",
             "pair2_separated",
             "pair2_back_flank",
+            "pair2_both_flanks",
             "pair2_contact_changes_per_s",
         ] {
             number(key);
@@ -364,7 +366,7 @@ fn summary_has_every_window_metric_for_both_presets() {
         // Window [1, 1.5] s at 1 rev/s through i = 100.
         assert!((number("window_output_revolutions") - 0.5 / 100.0).abs() < 1e-4);
         for pair in ["pair1", "pair2"] {
-            let shares: f64 = ["drive_flank", "separated", "back_flank"]
+            let shares: f64 = ["drive_flank", "separated", "back_flank", "both_flanks"]
                 .iter()
                 .map(|s| number(&format!("{pair}_{s}")))
                 .sum();

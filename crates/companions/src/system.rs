@@ -15,9 +15,9 @@ use std::sync::Arc;
 
 use spurdyn_model::integrator::dopri5::Dopri5;
 use spurdyn_model::integrator::{Dynamics, IntegrationError, drive_part};
+use spurdyn_model::layout::{Q, THETA0, rate};
 use spurdyn_model::params::{Drive, Load};
 use spurdyn_model::simulation::sample_of;
-use spurdyn_model::system::{Observation, RATES};
 use spurdyn_model::{DriveParams, Inputs, STATES, State};
 
 use crate::motor::{MotorInputs, MotorParams, MotorState};
@@ -116,7 +116,7 @@ impl Coupled {
         command: f64,
     ) -> (Inputs, MotorInputs) {
         let motor_inputs = MotorInputs {
-            speed: y[RATES],
+            speed: y[rate(THETA0)],
             command,
         };
         let torque = self.motor.output(y[TIME], motor, &motor_inputs).torque;
@@ -170,21 +170,22 @@ impl Coupled {
 impl Dynamics<COUPLED_STATES> for Coupled {
     /// The speed command (used when the motor has no profile).
     type Inputs = f64;
+    /// The coupled models are smooth: the drive's meshes are where it switches.
+    type Switching = DriveParams;
 
-    fn drive(&self) -> &DriveParams {
+    fn switching(&self) -> &DriveParams {
         &self.drive
     }
 
-    fn derivative(&self, y: &CoupledState, command: &f64, dy: &mut CoupledState) -> Observation {
+    fn derivative(&self, y: &CoupledState, command: &f64, dy: &mut CoupledState) {
         let parts = Self::parts(y);
         let (drive_inputs, motor_inputs) = self.inputs(y, &parts, *command);
         let mut drive_rate: State = [0.0; STATES];
-        let observation = self
-            .drive
+        self.drive
             .derivative(drive_part(y), &drive_inputs, &mut drive_rate);
         dy[..STATES].copy_from_slice(&drive_rate);
         let i = self.drive.ratios[2];
-        let hub_acceleration = drive_rate[RATES] / i + drive_rate[RATES + 5];
+        let hub_acceleration = drive_rate[rate(THETA0)] / i + drive_rate[rate(Q[4])];
         let (motor, wing) = parts;
         let motor_rate = self.motor.derivative(y[TIME], &motor, &motor_inputs);
         dy[MOTOR] = motor_rate.integral;
@@ -195,7 +196,6 @@ impl Dynamics<COUPLED_STATES> for Coupled {
             dy[WING + MODES + n] = wing_acceleration[n];
         }
         dy[TIME] = 1.0;
-        observation
     }
 
     fn absolute_tolerances(&self) -> CoupledState {

@@ -199,22 +199,22 @@ pub const E2: Channel = Channel::real("e2_m", "m", "composite error of pair 2", 
 /// Contact state of pair 1.
 pub const CONTACT1: Channel = Channel::integer(
     "contact1",
-    "contact of pair 1 (1 drive, 0 open, -1 back)",
+    "contact of pair 1 (1 drive, 0 open, -1 back, 2 both)",
     |s| i32::from(s.contact1),
 )
 .output(
     "contact1",
-    "Contact of pair 1: 1 drive flank, 0 separated, -1 back flank",
+    "Contact of pair 1: 1 drive flank, 0 separated, -1 back flank, 2 both flanks (tooth pairs on either side)",
 );
 /// Contact state of pair 2.
 pub const CONTACT2: Channel = Channel::integer(
     "contact2",
-    "contact of pair 2 (1 drive, 0 open, -1 back)",
+    "contact of pair 2 (1 drive, 0 open, -1 back, 2 both)",
     |s| i32::from(s.contact2),
 )
 .output(
     "contact2",
-    "Contact of pair 2: 1 drive flank, 0 separated, -1 back flank",
+    "Contact of pair 2: 1 drive flank, 0 separated, -1 back flank, 2 both flanks (tooth pairs on either side)",
 );
 /// Motor torque (not an FMU output).
 pub const M0: Channel = Channel::real("m0_nm", "N m", "motor torque", |s| s.m0_nm);

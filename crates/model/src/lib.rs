@@ -3,6 +3,7 @@
 //! - [`params`]: every value the equations need, resolved once from a scenario;
 //! - [`mesh`]: mesh position, stiffness, errors and the force law with backlash;
 //! - [`system`]: the equations of motion in precision-keeping coordinates;
+//! - [`layout`]: where each quantity sits in the state vector;
 //! - [`integrator`]: the time integrators behind [`simulation::Simulation`], the
 //!   stepping API (advance to a time with inputs held, observe, save, restore);
 //! - [`static_te`]: static (loaded and kinematic) transmission error;
@@ -17,6 +18,7 @@
 
 pub mod channels;
 pub mod integrator;
+pub mod layout;
 pub mod mesh;
 pub mod metrics;
 pub mod modal;

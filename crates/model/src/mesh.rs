@@ -43,6 +43,24 @@ pub struct Branch {
     pub contacts: u8,
 }
 
+impl Branch {
+    /// The mesh's contact on this branch: 1 drive flank, 0 separated, -1 back
+    /// flank (the sign of the spring part, [`MeshForce::contact`]), and 2 for
+    /// tooth pairs pressing on both flanks at once (errors beyond the
+    /// backlash), which the force's sign cannot tell apart.
+    pub fn contact(&self) -> i8 {
+        const DRIVE: u8 = 0b0101_0101;
+        let drive = self.contacts & DRIVE != 0;
+        let back = self.contacts & (DRIVE << 1) != 0;
+        match (drive, back) {
+            (false, false) => 0,
+            (true, false) => 1,
+            (false, true) => -1,
+            (true, true) => 2,
+        }
+    }
+}
+
 /// The spring part of the force law at one point.
 struct Spring {
     /// Spring force (N).

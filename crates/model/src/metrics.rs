@@ -64,6 +64,9 @@ pub struct Metrics {
     pub pair1_separated: f64,
     /// Fraction with pair 1 on its back flank.
     pub pair1_back_flank: f64,
+    /// Fraction with pair 1's tooth pairs pressing on both flanks at once
+    /// (errors beyond the backlash jam the mesh).
+    pub pair1_both_flanks: f64,
     /// Changes of pair 1's sampled contact state per second of window (a
     /// lower bound: changes between samples are missed).
     pub pair1_contact_changes_per_s: f64,
@@ -73,6 +76,8 @@ pub struct Metrics {
     pub pair2_separated: f64,
     /// Fraction with pair 2 on its back flank.
     pub pair2_back_flank: f64,
+    /// Fraction with pair 2 on both flanks.
+    pub pair2_both_flanks: f64,
     /// Changes of pair 2's sampled contact state per second of window.
     pub pair2_contact_changes_per_s: f64,
 }
@@ -104,6 +109,7 @@ struct ContactShares {
     drive_flank: f64,
     separated: f64,
     back_flank: f64,
+    both_flanks: f64,
     changes_per_s: f64,
 }
 
@@ -120,6 +126,7 @@ fn contact_shares(w: &[Sample], duration: f64, contact: fn(&Sample) -> i8) -> Co
         drive_flank: share(1),
         separated: share(0),
         back_flank: share(-1),
+        both_flanks: share(2),
         changes_per_s: if duration > 0.0 {
             changes / duration
         } else {
@@ -208,10 +215,12 @@ pub fn metrics(
         pair1_drive_flank: pair1.drive_flank,
         pair1_separated: pair1.separated,
         pair1_back_flank: pair1.back_flank,
+        pair1_both_flanks: pair1.both_flanks,
         pair1_contact_changes_per_s: pair1.changes_per_s,
         pair2_drive_flank: pair2.drive_flank,
         pair2_separated: pair2.separated,
         pair2_back_flank: pair2.back_flank,
+        pair2_both_flanks: pair2.both_flanks,
         pair2_contact_changes_per_s: pair2.changes_per_s,
     })
 }
@@ -277,7 +286,7 @@ mod tests {
     fn mean_contacts_and_window_of_a_short_hand_made_record() {
         let p = paper();
         // 11 samples, t = 0 ..= 10 ms; the LTE a ramp 1e-5 + 2e-6 k.
-        let pattern1 = [1, 1, 0, 0, 0, -1, 1, 1, 1, 1, 1];
+        let pattern1 = [1, 1, 0, 0, 0, -1, 1, 1, 2, 2, 1];
         let s = samples(
             0.01,
             |t| 1e-5 + 2e-6 * (t * 1000.0).round(),
@@ -286,16 +295,26 @@ mod tests {
         let m = metrics(&p, &s, 0.0, 0.01, 1000.0).unwrap();
         // Mean of 1e-5 + 2e-6 k over k = 0..=10: 1e-5 + 2e-6 * 5.
         assert!((m.lte_mean_rad - 2e-5).abs() < 1e-20, "{}", m.lte_mean_rad);
-        // 7 drive, 3 separated, 1 back of 11; changes 1-0, 0-(-1), (-1)-1
-        // in 10 ms.
+        // 5 drive, 3 separated, 1 back, 2 both of 11; changes 1-0, 0-(-1),
+        // (-1)-1, 1-2, 2-1 in 10 ms.
         assert_eq!(
-            [m.pair1_drive_flank, m.pair1_separated, m.pair1_back_flank],
-            [7.0 / 11.0, 3.0 / 11.0, 1.0 / 11.0]
+            [
+                m.pair1_drive_flank,
+                m.pair1_separated,
+                m.pair1_back_flank,
+                m.pair1_both_flanks
+            ],
+            [5.0 / 11.0, 3.0 / 11.0, 1.0 / 11.0, 2.0 / 11.0]
         );
-        assert!((m.pair1_contact_changes_per_s - 300.0).abs() < 1e-9);
+        assert!((m.pair1_contact_changes_per_s - 500.0).abs() < 1e-9);
         assert_eq!(
-            [m.pair2_drive_flank, m.pair2_separated, m.pair2_back_flank],
-            [1.0, 0.0, 0.0]
+            [
+                m.pair2_drive_flank,
+                m.pair2_separated,
+                m.pair2_back_flank,
+                m.pair2_both_flanks
+            ],
+            [1.0, 0.0, 0.0, 0.0]
         );
         assert_eq!(m.pair2_contact_changes_per_s, 0.0);
         // A monotonic LTE has no maxima.

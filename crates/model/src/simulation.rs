@@ -6,10 +6,11 @@ use std::sync::Arc;
 use serde::{Deserialize, Serialize};
 
 use crate::integrator::dopri5::Dopri5;
-use crate::integrator::rosenbrock::Ros2;
+use crate::integrator::rosenbrock::{Ros2, Steps};
 use crate::integrator::{IntegrationError, Stats};
+use crate::layout::{Q, THETA0, rate};
 use crate::params::DriveParams;
-use crate::system::{Inputs, Observation, RATES, STATES, State};
+use crate::system::{Inputs, Observation, STATES, State};
 
 /// Which integrator advances the simulation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -135,7 +136,8 @@ pub struct Sample {
     pub e1_m: f64,
     /// Of pair 2 (m).
     pub e2_m: f64,
-    /// Contact of pair 1: 1 drive flank, 0 separated, -1 back flank.
+    /// Contact of pair 1 ([`crate::mesh::Branch::contact`]): 1 drive flank, 0
+    /// separated, -1 back flank, 2 tooth pairs on both flanks.
     pub contact1: i8,
     /// Contact of pair 2.
     pub contact2: i8,
@@ -179,7 +181,13 @@ impl Simulation {
             IntegratorKind::Reference { tolerance_scale } => Integrator::Reference(Box::new(
                 Dopri5::new(params.as_ref(), t, y, inputs, tolerance_scale),
             )),
-            IntegratorKind::Fast => Integrator::Fast(Box::new(Ros2::new(&params, t, y, inputs))),
+            IntegratorKind::Fast => Integrator::Fast(Box::new(Ros2::new(
+                params.as_ref(),
+                t,
+                y,
+                inputs,
+                Steps::DRIVE,
+            ))),
         };
         Self {
             params,
@@ -200,7 +208,7 @@ impl Simulation {
         )?;
         match &state.integrator {
             Integrator::Reference(i) => i.check(params.as_ref()),
-            Integrator::Fast(i) => i.check(&params),
+            Integrator::Fast(i) => i.check(params.as_ref()),
         }
         .map_err(|e| format!("a restored state is refused: {e}"))?;
         Ok(Self { params, state })
@@ -265,26 +273,28 @@ impl Simulation {
 pub fn sample_of(p: &DriveParams, t: f64, y: &State, inputs: &Inputs) -> Sample {
     let mut dy = [0.0; STATES];
     let o: Observation = p.derivative(y, inputs, &mut dy);
+    let branches = p.branches(y);
     let [_, _, i] = p.ratios;
     let rb = &p.base_radius;
-    let omega0 = dy[0];
+    let omega0 = dy[THETA0];
+    let load = Q[4];
     Sample {
         t_s: t,
-        theta0_rad: y[0],
-        theta5_rad: y[0] / i + y[5],
+        theta0_rad: y[THETA0],
+        theta5_rad: y[THETA0] / i + y[load],
         omega0_rad_s: omega0,
-        omega5_rad_s: omega0 / i + y[RATES + 5],
-        lte_rad: y[5],
-        te1_m: rb[0] * y[1] - rb[1] * y[2],
-        te2_m: rb[2] * y[3] - rb[3] * y[4],
+        omega5_rad_s: omega0 / i + y[rate(load)],
+        lte_rad: y[load],
+        te1_m: rb[0] * y[Q[0]] - rb[1] * y[Q[1]],
+        te2_m: rb[2] * y[Q[2]] - rb[3] * y[Q[3]],
         f1_n: o.meshes[0].force,
         f2_n: o.meshes[1].force,
         k1_n_per_m: o.meshes[0].stiffness,
         k2_n_per_m: o.meshes[1].stiffness,
         e1_m: o.meshes[0].error,
         e2_m: o.meshes[1].error,
-        contact1: o.meshes[0].contact,
-        contact2: o.meshes[1].contact,
+        contact1: branches[0].contact(),
+        contact2: branches[1].contact(),
         m0_nm: o.motor_torque,
         m5_nm: o.load_torque,
     }

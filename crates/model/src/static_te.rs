@@ -11,8 +11,9 @@
 
 use serde::Serialize;
 
+use crate::layout::{ALONG, Q, SERVO, STATES, THETA0, rate};
 use crate::params::DriveParams;
-use crate::system::{RATES, SERVO, STATES, State};
+use crate::system::State;
 
 /// Static equilibrium at one input position.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -83,10 +84,14 @@ impl DriveParams {
     pub fn initial_state(&self, theta0: f64, omega: f64, external_load: f64) -> State {
         let p = self.static_equilibrium(theta0, self.load.torque(theta0, external_load));
         let mut y = [0.0; STATES];
-        y[0] = theta0;
-        y[1..6].copy_from_slice(&p.q);
-        y[10..14].copy_from_slice(&p.y);
-        y[RATES] = omega;
+        y[THETA0] = theta0;
+        for (&i, &q) in Q.iter().zip(&p.q) {
+            y[i] = q;
+        }
+        for (&i, &along) in ALONG.iter().zip(&p.y) {
+            y[i] = along;
+        }
+        y[rate(THETA0)] = omega;
         if let crate::params::Drive::SpeedServo { ki, .. } = self.drive {
             // The integral state that makes the servo torque balance the load.
             if ki > 0.0 {

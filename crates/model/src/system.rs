@@ -9,8 +9,7 @@
 //! accurate after any amount of rotation. Mesh positions take `theta0` and the
 //! small `q` apart (see `MeshMap::position_offset`).
 //!
-//! Layout (29 states): `theta0, q1..q5, x1..x4, y1..y4` (positions), then their
-//! rates in the same order, then the speed servo's integral state.
+//! The layout of the state vector is named in [`crate::layout`].
 
 use serde::{Deserialize, Serialize};
 use spurdyn_geometry::MeshPosition;
@@ -18,12 +17,8 @@ use spurdyn_geometry::MeshPosition;
 use crate::mesh::{Branch, MeshForce};
 use crate::params::{Drive, DriveParams};
 
-/// Number of states.
-pub const STATES: usize = 29;
-/// Index of the first rate.
-pub const RATES: usize = 14;
-/// Index of the servo integral.
-pub const SERVO: usize = 28;
+use crate::layout::{ACROSS, ALONG, Q, THETA0, rate};
+pub use crate::layout::{RATES, SERVO, STATES};
 
 /// A state vector.
 pub type State = [f64; STATES];
@@ -71,31 +66,33 @@ impl DriveParams {
     #[inline]
     pub fn positions(&self, y: &State) -> [MeshPosition; 2] {
         [
-            self.meshes[0].map.position_offset(y[0], y[1]),
+            self.meshes[0].map.position_offset(y[THETA0], y[Q[0]]),
             self.meshes[1]
                 .map
-                .position_offset(y[0] / self.ratios[0], y[3]),
+                .position_offset(y[THETA0] / self.ratios[0], y[Q[2]]),
         ]
     }
 
     /// The approaches delta of both meshes: `rb_p q_p - rb_w q_w + y_p - y_w`.
     #[inline]
     pub fn approaches(&self, y: &State) -> [f64; 2] {
+        [self.approach(0, y), self.approach(1, y)]
+    }
+
+    /// The approach of mesh `mesh` (0 or 1) alone, of positions `y` (a state,
+    /// or from [`RATES`] on its rates).
+    #[inline]
+    fn approach(&self, mesh: usize, y: &[f64]) -> f64 {
         let rb = &self.base_radius;
-        [
-            rb[0] * y[1] - rb[1] * y[2] + y[10] - y[11],
-            rb[2] * y[3] - rb[3] * y[4] + y[12] - y[13],
-        ]
+        let (p, w) = (2 * mesh, 2 * mesh + 1);
+        rb[p] * y[Q[p]] - rb[w] * y[Q[w]] + y[ALONG[p]] - y[ALONG[w]]
     }
 
     /// The approaches' rates delta' of both meshes.
     #[inline]
     pub fn approach_rates(&self, y: &State) -> [f64; 2] {
-        let (rb, v) = (&self.base_radius, &y[RATES..SERVO]);
-        [
-            rb[0] * v[1] - rb[1] * v[2] + v[10] - v[11],
-            rb[2] * v[3] - rb[3] * v[4] + v[12] - v[13],
-        ]
+        let v = &y[RATES..SERVO];
+        [self.approach(0, v), self.approach(1, v)]
     }
 
     /// Branch of each mesh's force law (for event location).
@@ -113,21 +110,15 @@ impl DriveParams {
     /// the meshes whose branch changed over a step.
     #[inline]
     pub fn branch_of(&self, mesh: usize, y: &State) -> Branch {
-        let rb = &self.base_radius;
-        let (pos, delta) = if mesh == 0 {
-            (
-                self.meshes[0].map.position_offset(y[0], y[1]),
-                rb[0] * y[1] - rb[1] * y[2] + y[10] - y[11],
-            )
+        let pinion_angle = if mesh == 0 {
+            y[THETA0]
         } else {
-            (
-                self.meshes[1]
-                    .map
-                    .position_offset(y[0] / self.ratios[0], y[3]),
-                rb[2] * y[3] - rb[3] * y[4] + y[12] - y[13],
-            )
+            y[THETA0] / self.ratios[0]
         };
-        self.meshes[mesh].branch(pos, delta)
+        let pos = self.meshes[mesh]
+            .map
+            .position_offset(pinion_angle, y[Q[2 * mesh]]);
+        self.meshes[mesh].branch(pos, self.approach(mesh, y))
     }
 
     /// The derivative `dy` of state `y` under `inputs`; allocation-free.
@@ -138,9 +129,10 @@ impl DriveParams {
         let [i1, _, i] = self.ratios;
         let v = &y[RATES..SERVO];
         let [s1, s2, s3] = &self.shafts;
-        let t1 = -s1.stiffness * y[1] - s1.damping * v[1];
-        let t2 = s2.stiffness * (y[2] - y[3]) + s2.damping * (v[2] - v[3]);
-        let t3 = s3.stiffness * (y[4] - y[5]) + s3.damping * (v[4] - v[5]);
+        let [q1, q2, q3, q4, q5] = Q;
+        let t1 = -s1.stiffness * y[q1] - s1.damping * v[q1];
+        let t2 = s2.stiffness * (y[q2] - y[q3]) + s2.damping * (v[q2] - v[q3]);
+        let t3 = s3.stiffness * (y[q4] - y[q5]) + s3.damping * (v[q4] - v[q5]);
 
         let positions = self.positions(y);
         let approach = self.approaches(y);
@@ -151,31 +143,31 @@ impl DriveParams {
         ];
         let (f1, f2) = (meshes[0].force, meshes[1].force);
 
-        let m5 = self.load.torque(y[0], inputs.load_torque);
+        let m5 = self.load.torque(y[THETA0], inputs.load_torque);
         // The shaping torque adds to the torque drive's and the servo's; an
         // empty one is skipped rather than added as 0 (a -0 torque stays -0).
         let shaped = |m0: f64| {
             if self.shaping.is_empty() {
                 m0
             } else {
-                m0 + self.shaping.torque(y[0])
+                m0 + self.shaping.torque(y[THETA0])
             }
         };
         let (m0, theta0_rate, theta0_acc) = match self.drive {
             Drive::Torque { .. } => {
                 let m0 = shaped(inputs.motor_torque);
-                (m0, v[0], (m0 - t1) / j[0])
+                (m0, v[THETA0], (m0 - t1) / j[0])
             }
             Drive::SpeedServo { kp, ki } => {
-                let m0 = shaped(kp * (inputs.omega_ref - v[0]) + ki * y[SERVO]);
-                (m0, v[0], (m0 - t1) / j[0])
+                let m0 = shaped(kp * (inputs.omega_ref - v[THETA0]) + ki * y[SERVO]);
+                (m0, v[THETA0], (m0 - t1) / j[0])
             }
             // The motor follows the reference exactly; its torque is the reaction.
             Drive::PrescribedMotion => (t1, inputs.omega_ref, 0.0),
         };
-        dy[0] = theta0_rate;
-        dy[1..RATES].copy_from_slice(&y[RATES + 1..SERVO]);
-        dy[RATES] = theta0_acc;
+        dy[THETA0] = theta0_rate;
+        dy[THETA0 + 1..RATES].copy_from_slice(&v[THETA0 + 1..]);
+        dy[rate(THETA0)] = theta0_acc;
         let acc = [
             (t1 - rb[0] * f1) / j[1],
             (rb[1] * f1 - t2) / j[2],
@@ -191,7 +183,7 @@ impl DriveParams {
             theta0_acc / i,
         ];
         for b in 0..5 {
-            dy[RATES + 1 + b] = acc[b] - reference[b];
+            dy[rate(Q[b])] = acc[b] - reference[b];
         }
         let mesh_load = [-f1, f1, -f2, f2];
         for g in 0..4 {
@@ -200,11 +192,12 @@ impl DriveParams {
                 self.bearings[g].damping,
                 self.mass[g],
             );
-            dy[RATES + 6 + g] = -(c * v[6 + g] + k * y[6 + g]) / m;
-            dy[RATES + 10 + g] = (mesh_load[g] - c * v[10 + g] - k * y[10 + g]) / m;
+            let (x, y_) = (ACROSS[g], ALONG[g]);
+            dy[rate(x)] = -(c * v[x] + k * y[x]) / m;
+            dy[rate(y_)] = (mesh_load[g] - c * v[y_] - k * y[y_]) / m;
         }
         dy[SERVO] = match self.drive {
-            Drive::SpeedServo { .. } => inputs.omega_ref - v[0],
+            Drive::SpeedServo { .. } => inputs.omega_ref - v[THETA0],
             _ => 0.0,
         };
         Observation {
@@ -235,10 +228,10 @@ impl DriveParams {
         let [s1, s2, s3] = &self.shafts;
         // Kinematics: d(position)/dt = rate.
         if self.drive != Drive::PrescribedMotion {
-            set(0, RATES, 1.0);
+            set(THETA0, rate(THETA0), 1.0);
         }
-        for k in 1..RATES {
-            set(k, RATES + k, 1.0);
+        for k in THETA0 + 1..RATES {
+            set(k, rate(k), 1.0);
         }
         let positions = self.positions(y);
         let approach = self.approaches(y);
@@ -250,25 +243,35 @@ impl DriveParams {
         // Gradients of the approaches over the positions (and, the same, of
         // their rates over the rates).
         let grads: [[(usize, f64); 4]; 2] = [
-            [(1, rb[0]), (2, -rb[1]), (10, 1.0), (11, -1.0)],
-            [(3, rb[2]), (4, -rb[3]), (12, 1.0), (13, -1.0)],
+            [
+                (Q[0], rb[0]),
+                (Q[1], -rb[1]),
+                (ALONG[0], 1.0),
+                (ALONG[1], -1.0),
+            ],
+            [
+                (Q[2], rb[2]),
+                (Q[3], -rb[3]),
+                (ALONG[2], 1.0),
+                (ALONG[3], -1.0),
+            ],
         ];
         // Generalised forces on each body as linear combinations of the states:
         // (row of the body's acceleration, [(state, coefficient)]).
         let mut torque = [[0.0; STATES]; 6];
         // T1 = -k1 q1 - c1 v1 acts +T1 on gear 1, -T1 on the motor.
-        let t1 = [(1, -s1.stiffness), (RATES + 1, -s1.damping)];
+        let t1 = [(Q[0], -s1.stiffness), (rate(Q[0]), -s1.damping)];
         let t2 = [
-            (2, s2.stiffness),
-            (3, -s2.stiffness),
-            (RATES + 2, s2.damping),
-            (RATES + 3, -s2.damping),
+            (Q[1], s2.stiffness),
+            (Q[2], -s2.stiffness),
+            (rate(Q[1]), s2.damping),
+            (rate(Q[2]), -s2.damping),
         ];
         let t3 = [
-            (4, s3.stiffness),
-            (5, -s3.stiffness),
-            (RATES + 4, s3.damping),
-            (RATES + 5, -s3.damping),
+            (Q[3], s3.stiffness),
+            (Q[4], -s3.stiffness),
+            (rate(Q[3]), s3.damping),
+            (rate(Q[4]), -s3.damping),
         ];
         for &(c, a) in &t1 {
             torque[0][c] -= a;
@@ -286,7 +289,7 @@ impl DriveParams {
         for m in 0..2 {
             for &(c, g) in &grads[m] {
                 force[m][c] += slopes[m].0 * g;
-                force[m][RATES + c] += slopes[m].1 * g;
+                force[m][rate(c)] += slopes[m].1 * g;
             }
         }
         for c in 0..STATES {
@@ -296,27 +299,27 @@ impl DriveParams {
             torque[4][c] += rb[3] * force[1][c];
         }
         if !self.shaping.is_empty() {
-            torque[0][0] += self.shaping.slope(y[0]);
+            torque[0][THETA0] += self.shaping.slope(y[THETA0]);
         }
         match self.drive {
             Drive::Torque { .. } => {}
             Drive::SpeedServo { kp, ki } => {
-                torque[0][RATES] -= kp;
+                torque[0][rate(THETA0)] -= kp;
                 torque[0][SERVO] += ki;
-                set(SERVO, RATES, -1.0);
+                set(SERVO, rate(THETA0), -1.0);
             }
             Drive::PrescribedMotion => torque[0] = [0.0; STATES],
         }
         let _ = inputs;
-        torque[5][0] -= self.load.slope(y[0]);
+        torque[5][THETA0] -= self.load.slope(y[THETA0]);
         // Accelerations: theta0'' = torque0 / J0; q_b'' = torque_b / J_b - theta0'' / r_b.
         let reference = [1.0, i1, i1, i, i];
         for c in 0..STATES {
             let a0 = torque[0][c] / j[0];
-            set(RATES, c, a0);
+            set(rate(THETA0), c, a0);
             for b in 0..5 {
                 set(
-                    RATES + 1 + b,
+                    rate(Q[b]),
                     c,
                     torque[1 + b][c] / j[1 + b] - a0 / reference[b],
                 );
@@ -330,13 +333,14 @@ impl DriveParams {
                 self.bearings[g].damping,
                 self.mass[g],
             );
-            set(RATES + 6 + g, 6 + g, -k / m);
-            set(RATES + 6 + g, RATES + 6 + g, -c / m);
-            set(RATES + 10 + g, 10 + g, -k / m);
-            set(RATES + 10 + g, RATES + 10 + g, -c / m);
+            let (x, y_) = (ACROSS[g], ALONG[g]);
+            set(rate(x), x, -k / m);
+            set(rate(x), rate(x), -c / m);
+            set(rate(y_), y_, -k / m);
+            set(rate(y_), rate(y_), -c / m);
             let mesh = g / 2;
             for col in 0..STATES {
-                set(RATES + 10 + g, col, load[g] * force[mesh][col] / m);
+                set(rate(y_), col, load[g] * force[mesh][col] / m);
             }
         }
     }

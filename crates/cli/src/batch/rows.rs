@@ -58,12 +58,14 @@ const SCALARS: &[(&str, Scalar)] = &[
     ("pair1_drive_flank", |m| m.pair1_drive_flank),
     ("pair1_separated", |m| m.pair1_separated),
     ("pair1_back_flank", |m| m.pair1_back_flank),
+    ("pair1_both_flanks", |m| m.pair1_both_flanks),
     ("pair1_contact_changes_per_s", |m| {
         m.pair1_contact_changes_per_s
     }),
     ("pair2_drive_flank", |m| m.pair2_drive_flank),
     ("pair2_separated", |m| m.pair2_separated),
     ("pair2_back_flank", |m| m.pair2_back_flank),
+    ("pair2_both_flanks", |m| m.pair2_both_flanks),
     ("pair2_contact_changes_per_s", |m| {
         m.pair2_contact_changes_per_s
     }),
@@ -374,10 +376,12 @@ mod tests {
             pair1_drive_flank: 13.0,
             pair1_separated: 14.0,
             pair1_back_flank: 15.0,
+            pair1_both_flanks: 15.5,
             pair1_contact_changes_per_s: 16.0,
             pair2_drive_flank: 17.0,
             pair2_separated: 18.0,
             pair2_back_flank: 19.0,
+            pair2_both_flanks: 19.5,
             pair2_contact_changes_per_s: 20.0,
         };
         let json = serde_json::to_value(&m).unwrap();

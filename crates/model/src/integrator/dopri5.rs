@@ -13,9 +13,9 @@
 use serde::{Deserialize, Serialize};
 use serde_with::serde_as;
 
-use super::{Dynamics, IntegrationError, Stats, Track, drive_part};
+use super::{Dynamics, IntegrationError, Stats, Switching, Track};
 use crate::mesh::Branch;
-use crate::system::{Inputs, Observation, STATES};
+use crate::system::{Inputs, STATES};
 
 const A21: f64 = 1.0 / 5.0;
 const A31: f64 = 3.0 / 40.0;
@@ -63,14 +63,17 @@ struct Step<const N: usize> {
     k: [[f64; N]; 7],
     y_new: [f64; N],
     error: f64,
-    observation: Observation,
 }
 
 /// Integrator state: everything needed to continue bit-exactly. `N` states
-/// of a system with inputs `I` (by default the drive's).
+/// of a system with inputs `I` and branches `B` (by default the drive's).
 #[serde_as]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Dopri5<const N: usize = STATES, I = Inputs> {
+#[serde(bound(
+    serialize = "I: Serialize, B: Serialize",
+    deserialize = "I: Deserialize<'de>, B: serde::de::DeserializeOwned"
+))]
+pub struct Dopri5<const N: usize = STATES, I = Inputs, B = [Branch; 2]> {
     /// Current time (s).
     pub t: f64,
     /// Current state.
@@ -91,13 +94,16 @@ pub struct Dopri5<const N: usize = STATES, I = Inputs> {
     /// Relative tolerance (scaled).
     rtol: f64,
     /// Branch, contact and counters at (t, y).
-    track: Track,
+    track: Track<B>,
 }
 
-impl<const N: usize, I: Copy + PartialEq> Dopri5<N, I> {
+impl<const N: usize, I: Copy + PartialEq, B: Copy + PartialEq> Dopri5<N, I, B> {
     /// Checks a restored integrator against `system`: finite numbers, a
     /// positive step and tolerances, and the stored derivative the system's.
-    pub fn check<S: Dynamics<N, Inputs = I>>(&self, system: &S) -> Result<(), String> {
+    pub fn check<S>(&self, system: &S) -> Result<(), String>
+    where
+        S: Dynamics<N, Inputs = I>,
+    {
         super::finite("t", [&self.t])?;
         super::finite("y", &self.y)?;
         super::finite("k1", &self.k1)?;
@@ -115,15 +121,13 @@ impl<const N: usize, I: Copy + PartialEq> Dopri5<N, I> {
     }
 
     /// Starts `system` at `(t, y)`; `tolerance_scale` multiplies every tolerance.
-    pub fn new<S: Dynamics<N, Inputs = I>>(
-        system: &S,
-        t: f64,
-        y: [f64; N],
-        inputs: I,
-        tolerance_scale: f64,
-    ) -> Self {
+    pub fn new<S>(system: &S, t: f64, y: [f64; N], inputs: I, tolerance_scale: f64) -> Self
+    where
+        S: Dynamics<N, Inputs = I>,
+        S::Switching: Switching<N, Branch = B>,
+    {
         let mut k1 = [0.0; N];
-        let observation = system.derivative(&y, &inputs, &mut k1);
+        system.derivative(&y, &inputs, &mut k1);
         Self {
             t,
             y,
@@ -133,7 +137,7 @@ impl<const N: usize, I: Copy + PartialEq> Dopri5<N, I> {
             error_old: 1e-4,
             atol: system.absolute_tolerances().map(|a| a * tolerance_scale),
             rtol: RELATIVE_TOLERANCE * tolerance_scale,
-            track: Track::new(system.drive(), drive_part(&y), &observation),
+            track: Track::new(system.switching(), &y),
         }
     }
 
@@ -189,7 +193,7 @@ impl<const N: usize, I: Copy + PartialEq> Dopri5<N, I> {
                     + A75 * k[4][i]
                     + A76 * k[5][i]);
         }
-        let observation = system.derivative(&y_new, &self.inputs, &mut slope);
+        system.derivative(&y_new, &self.inputs, &mut slope);
         k[6] = slope;
         self.track.stats.rhs_evaluations += 6;
         let mut err = [0.0; N];
@@ -203,13 +207,7 @@ impl<const N: usize, I: Copy + PartialEq> Dopri5<N, I> {
                     + E7 * k[6][i]);
         }
         let error = self.error_norm(y, &y_new, &err);
-        Step {
-            h,
-            k,
-            y_new,
-            error,
-            observation,
-        }
+        Step { h, k, y_new, error }
     }
 
     /// The dense output of `step` at fraction `theta` of it.
@@ -234,22 +232,26 @@ impl<const N: usize, I: Copy + PartialEq> Dopri5<N, I> {
         out
     }
 
-    /// Takes `step`, which ends on `branches`.
-    fn accept(&mut self, step: Step<N>, branches: [Branch; 2]) {
+    /// Takes `step`, which ends on `branch` of `switching`.
+    fn accept<S: Switching<N, Branch = B>>(&mut self, switching: &S, step: Step<N>, branch: B) {
         self.t += step.h;
         self.y = step.y_new;
         self.k1 = step.k[6];
-        self.track.accept(branches, &step.observation);
+        self.track.accept(switching, branch);
     }
 
     /// Integrates to `t_target` with `inputs` held.
-    pub fn advance_to<S: Dynamics<N, Inputs = I>>(
+    pub fn advance_to<S>(
         &mut self,
         system: &S,
         t_target: f64,
         inputs: I,
-    ) -> Result<(), IntegrationError> {
-        let params = system.drive();
+    ) -> Result<(), IntegrationError>
+    where
+        S: Dynamics<N, Inputs = I>,
+        S::Switching: Switching<N, Branch = B>,
+    {
+        let switching = system.switching();
         if inputs != self.inputs {
             self.inputs = inputs;
             system.derivative(&self.y, &self.inputs, &mut self.k1);
@@ -272,17 +274,17 @@ impl<const N: usize, I: Copy + PartialEq> Dopri5<N, I> {
                 self.h = h * (0.9 * step.error.powf(-0.2)).clamp(0.2, 1.0);
                 continue;
             }
-            let end = params.branches(drive_part(&step.y_new));
+            let end = switching.branch(&step.y_new);
             if let Some(fraction) = self
                 .track
-                .first_change(params, h, end, |theta| self.dense(&step, theta))
+                .first_change(switching, h, end, |theta| self.dense(&step, theta))
             {
                 self.track.stats.events += 1;
                 if fraction < 1.0 {
                     // End the step just past the first branch change.
                     let short = self.trial(system, fraction * h);
-                    let end = params.branches(drive_part(&short.y_new));
-                    self.accept(short, end);
+                    let end = switching.branch(&short.y_new);
+                    self.accept(switching, short, end);
                     continue;
                 }
             }
@@ -296,7 +298,7 @@ impl<const N: usize, I: Copy + PartialEq> Dopri5<N, I> {
             } else {
                 proposed
             };
-            self.accept(step, end);
+            self.accept(switching, step, end);
         }
         Ok(())
     }

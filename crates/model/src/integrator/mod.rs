@@ -1,39 +1,86 @@
-//! Time integrators behind one stepping interface.
+//! Time integrators for piecewise-smooth ODE systems, behind one stepping
+//! interface.
 //!
-//! Both integrators share the bookkeeping in [`Track`]: the force law's branch
-//! at the current point (a step must not straddle a change of it), the contact
-//! state of each mesh (to count changes), and the counters. Both also land
-//! exactly on every requested time, so a run split at such a time continues bit
-//! for bit.
+//! The integrators know nothing of gears. A system supplies its right-hand side
+//! ([`Dynamics`]) and the discontinuities of it ([`Switching`]): a branch, the
+//! piece of the law a point is on, which a step must not straddle, and which
+//! contacts it counts. The fast integrator also needs the system's Jacobian and
+//! which states are positions ([`rosenbrock::SecondOrder`]). Both integrators
+//! share the bookkeeping in [`Track`] (the branch at the current point, the
+//! contact state, the counters) and land exactly on every requested time, so a
+//! run split at such a time continues bit for bit.
+//!
+//! The drive implements all of it here ([`DriveParams`]; its Jacobian in
+//! `system.rs`); the tests in `integrator/tests.rs` run each integrator on toy
+//! problems with known answers.
 
 pub mod dopri5;
 mod lu;
 pub mod rosenbrock;
+#[cfg(test)]
+mod tests;
 
+use std::fmt::Debug;
+
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 use crate::mesh::Branch;
 use crate::params::DriveParams;
-use crate::system::{Inputs, Observation, STATES, State};
+use crate::system::{Inputs, STATES, State};
 
-/// A system the reference integrator advances: the drive alone, or the drive
-/// with further states of models coupled to it (a motor, a flexible load) in
-/// one ODE. The drive's states come first, `y[..STATES]`, so the force law's
-/// branches (which decide where steps must end) are the drive's.
+/// The discontinuities of a system's right-hand side.
+///
+/// A branch names the smooth piece of the law a point is on (for the drive:
+/// which stretch of each mesh cycle, which tooth pairs press on which flank).
+/// An integrator ends a step just past the first point where it changes, found
+/// on the step's interpolant, so no step straddles a discontinuity.
+pub trait Switching<const N: usize> {
+    /// The piece of the law a point is on.
+    type Branch: Copy + PartialEq + Debug + Serialize + DeserializeOwned;
+
+    /// The branch at `y`.
+    fn branch(&self, y: &[f64; N]) -> Self::Branch;
+
+    /// Whether `y` still lies on `from` in every part in which `to` differs
+    /// from it: locating a change watches only what changed over the step (a
+    /// part that left its piece and came back within the step is no event at
+    /// the step's end either). By default, the whole branch.
+    fn stays_on(&self, y: &[f64; N], from: &Self::Branch, to: &Self::Branch) -> bool {
+        let _ = to;
+        self.branch(y) == *from
+    }
+
+    /// The state of each of the (at most two) contacts whose changes
+    /// [`Stats::contact_changes`] counts; any distinct codes will do.
+    fn contacts(&self, branch: &Self::Branch) -> [i8; 2];
+
+    /// Whether going from `from` to `to` makes or breaks a contact: an impact,
+    /// whose ringing the fast integrator follows with fine steps.
+    fn impact(&self, from: &Self::Branch, to: &Self::Branch) -> bool;
+}
+
+/// A system an integrator advances: the drive alone, or the drive with further
+/// states of models coupled to it (a motor, a flexible load) in one ODE, or
+/// any other piecewise-smooth system.
 pub trait Dynamics<const N: usize> {
     /// Inputs held constant over a call of `advance_to`.
     type Inputs: Copy + PartialEq;
+    /// Where the right-hand side switches.
+    type Switching: Switching<N>;
 
-    /// The drive inside.
-    fn drive(&self) -> &DriveParams;
+    /// The discontinuities of [`Dynamics::derivative`].
+    fn switching(&self) -> &Self::Switching;
 
-    /// The derivative `dy` of `y` under `inputs`; the observation is the
-    /// drive's.
-    fn derivative(&self, y: &[f64; N], inputs: &Self::Inputs, dy: &mut [f64; N]) -> Observation;
+    /// The derivative `dy` of `y` under `inputs`.
+    fn derivative(&self, y: &[f64; N], inputs: &Self::Inputs, dy: &mut [f64; N]);
 
     /// Absolute tolerance of each state at tolerance scale 1.
     fn absolute_tolerances(&self) -> [f64; N];
 }
+
+/// The branch type of a system.
+pub type BranchOf<S, const N: usize> = <<S as Dynamics<N>>::Switching as Switching<N>>::Branch;
 
 /// The drive's part of a longer state vector.
 #[inline]
@@ -43,27 +90,57 @@ pub fn drive_part<const N: usize>(y: &[f64; N]) -> &State {
         .expect("a coupled state starts with the drive's states")
 }
 
+/// The drive switches where a mesh's force law does, in a state that starts
+/// with the drive's (the drive alone, or coupled to further models).
+impl<const N: usize> Switching<N> for DriveParams {
+    type Branch = [Branch; 2];
+
+    #[inline]
+    fn branch(&self, y: &[f64; N]) -> [Branch; 2] {
+        self.branches(drive_part(y))
+    }
+
+    #[inline]
+    fn stays_on(&self, y: &[f64; N], from: &[Branch; 2], to: &[Branch; 2]) -> bool {
+        (0..2).all(|m| to[m] == from[m] || self.branch_of(m, drive_part(y)) == from[m])
+    }
+
+    fn contacts(&self, branch: &[Branch; 2]) -> [i8; 2] {
+        branch.map(|b| b.contact())
+    }
+
+    fn impact(&self, from: &[Branch; 2], to: &[Branch; 2]) -> bool {
+        from.iter().zip(to).any(|(a, b)| a.contacts != b.contacts)
+    }
+}
+
 impl Dynamics<STATES> for DriveParams {
     type Inputs = Inputs;
+    type Switching = DriveParams;
 
-    fn drive(&self) -> &DriveParams {
+    fn switching(&self) -> &DriveParams {
         self
     }
 
     #[inline]
-    fn derivative(&self, y: &State, inputs: &Inputs, dy: &mut State) -> Observation {
-        DriveParams::derivative(self, y, inputs, dy)
+    fn derivative(&self, y: &State, inputs: &Inputs, dy: &mut State) {
+        DriveParams::derivative(self, y, inputs, dy);
     }
 
     fn absolute_tolerances(&self) -> State {
+        use crate::layout::{ACROSS, ALONG, Q, SERVO, THETA0, rate};
         let mut atol = [0.0; STATES];
-        atol[0] = 4e-9; // theta0, rad
-        atol[1..6].fill(4e-11); // q, rad
-        atol[6..14].fill(4e-14); // bearing translations, m
-        atol[14] = 4e-8; // omega0, rad/s
-        atol[15..20].fill(4e-8); // q rates, rad/s
-        atol[20..28].fill(4e-10); // bearing rates, m/s
-        atol[28] = 4e-10; // servo integral, rad
+        atol[THETA0] = 4e-9; // rad
+        atol[rate(THETA0)] = 4e-8; // rad/s
+        for q in Q {
+            atol[q] = 4e-11; // rad
+            atol[rate(q)] = 4e-8; // rad/s
+        }
+        for x in ACROSS.into_iter().chain(ALONG) {
+            atol[x] = 4e-14; // m
+            atol[rate(x)] = 4e-10; // m/s
+        }
+        atol[SERVO] = 4e-10; // rad
         atol
     }
 }
@@ -142,7 +219,12 @@ pub struct Stats {
     pub rhs_evaluations: u64,
     /// Branch changes located (slot ramp ends, contact changes).
     pub events: u64,
-    /// Changes of each mesh's contact state (drive / separated / back).
+    /// Changes of each counted contact's state ([`Switching::contacts`]);
+    /// for the drive, of each mesh's flank (drive, separated, back, or both
+    /// at once: [`Branch::contact`]), located as branch changes. A change of
+    /// the mesh force's sign while tooth pairs press on both flanks is no
+    /// branch change and is not counted: its count would depend on where
+    /// steps happen to end.
     pub contact_changes: [u64; 2],
     /// Jacobian evaluations (implicit integrator).
     pub jacobians: u64,
@@ -189,24 +271,27 @@ pub enum IntegrationError {
     },
 }
 
-/// Branch, contact and counters at the integrator's current point.
+/// Branch, contact and counters at the integrator's current point, for a
+/// system whose branches are `B`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Track {
-    /// Branches of both meshes.
-    pub branches: [Branch; 2],
-    /// Contact of each mesh.
+#[serde(bound(serialize = "B: Serialize", deserialize = "B: DeserializeOwned"))]
+pub struct Track<B> {
+    /// The branch at the current point.
+    pub branch: B,
+    /// The state of each counted contact.
     contact: [i8; 2],
     /// Counters.
     pub stats: Stats,
 }
 
-impl Track {
-    /// The bookkeeping at `y`, whose right-hand side (one evaluation, counted)
-    /// gave `observation`.
-    pub fn new(params: &DriveParams, y: &State, observation: &Observation) -> Self {
+impl<B: Copy + PartialEq> Track<B> {
+    /// The bookkeeping at `y`, whose right-hand side has been evaluated once
+    /// (counted).
+    pub fn new<const N: usize, S: Switching<N, Branch = B>>(system: &S, y: &[f64; N]) -> Self {
+        let branch = system.branch(y);
         Self {
-            branches: params.branches(y),
-            contact: observation.meshes.map(|m| m.contact),
+            branch,
+            contact: system.contacts(&branch),
             stats: Stats {
                 rhs_evaluations: 1,
                 ..Stats::default()
@@ -214,10 +299,9 @@ impl Track {
         }
     }
 
-    /// Records an accepted step ending on `branches` (with `observation` there).
-    pub fn accept(&mut self, branches: [Branch; 2], observation: &Observation) {
-        self.branches = branches;
-        let contact = observation.meshes.map(|m| m.contact);
+    /// Records an accepted step ending on `branch`.
+    pub fn accept<const N: usize, S: Switching<N, Branch = B>>(&mut self, system: &S, branch: B) {
+        let contact = system.contacts(&branch);
         for (count, (new, old)) in self
             .stats
             .contact_changes
@@ -226,36 +310,30 @@ impl Track {
         {
             *count += u64::from(new != old);
         }
+        self.branch = branch;
         self.contact = contact;
         self.stats.steps += 1;
     }
 
-    /// If the branches at a step's end, `end`, differ from the current ones, the
+    /// If the branch at a step's end, `end`, differs from the current one, the
     /// fraction of the step (length `h`) just past the first change, found by
     /// bisection on `interpolate` (state at a fraction of the step); 1 when the
     /// change lies within the resolution of the step's end, `None` when nothing
     /// changed.
-    pub fn first_change<const N: usize>(
+    pub fn first_change<const N: usize, S: Switching<N, Branch = B>>(
         &self,
-        params: &DriveParams,
+        system: &S,
         h: f64,
-        end: [Branch; 2],
+        end: B,
         interpolate: impl Fn(f64) -> [f64; N],
     ) -> Option<f64> {
-        if end == self.branches {
+        if end == self.branch {
             return None;
         }
-        // Only the meshes that end on another branch are watched: a mesh that
-        // left its branch and came back within the step is not an event at the
-        // end-of-step check either.
-        let changed = [0, 1].map(|m| end[m] != self.branches[m]);
-        let unchanged = |y: &[f64; N]| {
-            (0..2).all(|m| !changed[m] || params.branch_of(m, drive_part(y)) == self.branches[m])
-        };
         let (mut lo, mut hi) = (0.0, 1.0);
         while (hi - lo) * h > EVENT_RESOLUTION {
             let mid = 0.5 * (lo + hi);
-            if unchanged(&interpolate(mid)) {
+            if system.stays_on(&interpolate(mid), &self.branch, &end) {
                 lo = mid;
             } else {
                 hi = mid;
@@ -293,36 +371,5 @@ pub(crate) fn same_derivative<const N: usize>(
         Ok(())
     } else {
         Err("the stored derivative is not the system's at the stored state (another drive, or an altered state)".into())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_budget_allows_its_steps_and_then_names_itself() {
-        let mut budget = Budget::new(1.0, 1.0);
-        let allowed = Budget::BASE;
-        for _ in 0..allowed {
-            budget.spend(1.0).unwrap();
-        }
-        let e = budget.spend(1.0005).unwrap_err();
-        assert_eq!(
-            e,
-            IntegrationError::Budget {
-                t: 1.0005,
-                steps: allowed,
-                per_second: Budget::PER_SECOND
-            }
-        );
-        assert!(
-            e.to_string()
-                .contains("work budget exhausted at t = 1.0005 s")
-        );
-        // A second allows its rate on top; a span of any length stays
-        // representable.
-        assert_eq!(Budget::new(0.0, 1.0).left, Budget::BASE + 5_000_000);
-        assert!(Budget::new(0.0, 1e300).spend(0.0).is_ok());
     }
 }

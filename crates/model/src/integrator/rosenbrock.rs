@@ -12,23 +12,101 @@
 //!
 //! With `W = I - gamma h J`, `gamma = 1 + 1/sqrt(2)`:
 //! `W k1 = f(y)`, `W k2 = f(y + h k1) - 2 k1`, `y+ = y + h (3/2 k1 + 1/2 k2)`;
-//! Steps are [`MAX_STEP`] long (so the factorisation is reused), [`FINE_STEP`]
-//! for [`RING_TIME`] after any tooth pair touches or leaves a flank, end just
-//! past every branch change of the force law (located on a cubic Hermite
-//! interpolant) and land exactly on every requested time. There is no
+//! Steps follow a fixed policy ([`Steps`]): coarse (so the factorisation is
+//! reused), fine for a ring-down time after any impact ([`Switching::impact`]),
+//! ending just past every branch change (located on a cubic Hermite
+//! interpolant) and landing exactly on every requested time. There is no
 //! error control: the embedded first-order solution `y + h k1` is not accurate
 //! on the stiff components, so its estimate drives the step down to what an
 //! explicit method would take; the method's accuracy on the quantities that
 //! matter is established against the reference integrator instead (see the
 //! tests and BENCHMARKS.md).
 
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
+use serde_with::serde_as;
 
 use super::lu::{factor, solve, to_columns};
-use super::{IntegrationError, Stats, Track};
+use super::{Dynamics, IntegrationError, Stats, Switching, Track};
+use crate::layout::{ACROSS, ALONG, Q, SERVO, STATES, THETA0, rate};
 use crate::mesh::Branch;
 use crate::params::DriveParams;
-use crate::system::{Inputs, Matrix, STATES, State};
+use crate::system::{Inputs, Matrix};
+
+/// A system whose Jacobian is known and whose states split into positions,
+/// whose derivatives are linear in the rates alone (`dx/dt = S v`), and rates:
+/// ROS2 then eliminates the positions from its linear systems
+/// ([`Factorization`]). States coupled to nothing but their own partner come
+/// in decoupled pairs, solved as 2 x 2 blocks. `P`, `V` and `D` count
+/// positions, rates and decoupled pairs; together they list every state once.
+pub trait SecondOrder<const N: usize, const P: usize, const V: usize, const D: usize>:
+    Dynamics<N>
+{
+    /// The positions.
+    const POSITIONS: [usize; P];
+    /// The rates (every other state outside a decoupled pair).
+    const RATES: [usize; V];
+    /// (position, rate) pairs coupled only to each other.
+    const DECOUPLED: [(usize, usize); D];
+
+    /// The Jacobian of [`Dynamics::derivative`] at `y` on its current branch,
+    /// row-major into `jac` (`N * N` entries).
+    fn jacobian(&self, y: &[f64; N], inputs: &Self::Inputs, jac: &mut [f64]);
+}
+
+/// The drive: positions are the angles, the bearing translations along the
+/// lines of action and the servo integral (its derivative is a rate); the
+/// translations across the lines of action, which nothing forces (no tooth
+/// friction), are four decoupled pairs.
+impl SecondOrder<STATES, 11, 10, 4> for DriveParams {
+    const POSITIONS: [usize; 11] = [
+        THETA0, Q[0], Q[1], Q[2], Q[3], Q[4], ALONG[0], ALONG[1], ALONG[2], ALONG[3], SERVO,
+    ];
+    const RATES: [usize; 10] = [
+        rate(THETA0),
+        rate(Q[0]),
+        rate(Q[1]),
+        rate(Q[2]),
+        rate(Q[3]),
+        rate(Q[4]),
+        rate(ALONG[0]),
+        rate(ALONG[1]),
+        rate(ALONG[2]),
+        rate(ALONG[3]),
+    ];
+    const DECOUPLED: [(usize, usize); 4] = [
+        (ACROSS[0], rate(ACROSS[0])),
+        (ACROSS[1], rate(ACROSS[1])),
+        (ACROSS[2], rate(ACROSS[2])),
+        (ACROSS[3], rate(ACROSS[3])),
+    ];
+
+    fn jacobian(&self, y: &[f64; STATES], inputs: &Inputs, jac: &mut [f64]) {
+        let mut j: Matrix = [0.0; STATES * STATES];
+        DriveParams::jacobian(self, y, inputs, &mut j);
+        jac.copy_from_slice(&j);
+    }
+}
+
+/// The step policy (s): `max` between impacts, `fine` for `ring` after one.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Steps {
+    /// Largest step.
+    pub max: f64,
+    /// Step while the system rings after an impact.
+    pub fine: f64,
+    /// How long fine steps follow an impact.
+    pub ring: f64,
+}
+
+impl Steps {
+    /// The drive's policy: [`MAX_STEP`], [`FINE_STEP`], [`RING_TIME`].
+    pub const DRIVE: Self = Self {
+        max: MAX_STEP,
+        fine: FINE_STEP,
+        ring: RING_TIME,
+    };
+}
 
 /// Largest step (s): 10 steps per millisecond of output, 90 per mesh period of
 /// pair 1 at the nominal speed. Measured against the reference (BENCHMARKS.md):
@@ -44,21 +122,9 @@ pub const FINE_STEP: f64 = 5e-6;
 /// contact modes (mesh zeta 0.07 at 7-90 kHz).
 pub const RING_TIME: f64 = 1e-4;
 /// Steps after which the Jacobian is refreshed even without a branch change
-/// (the mesh stiffness drifts with the mesh position).
+/// (the drive's mesh stiffness drifts with the mesh position).
 const JACOBIAN_AGE: u32 = 8;
 const GAMMA: f64 = 1.0 + std::f64::consts::FRAC_1_SQRT_2;
-
-/// Position-like states coupled through the meshes (the servo integral is one:
-/// its derivative is a rate), and their rates. Left out are the bearing
-/// translations across the lines of action, which nothing forces (no tooth
-/// friction) and which form four independent 2 x 2 blocks of the iteration
-/// matrix.
-const POSITIONS: [usize; 11] = [0, 1, 2, 3, 4, 5, 10, 11, 12, 13, 28];
-const RATES: [usize; 10] = [14, 15, 16, 17, 18, 19, 24, 25, 26, 27];
-/// (position, rate) of each cross-LOA bearing translation.
-const ACROSS: [(usize, usize); 4] = [(6, 20), (7, 21), (8, 22), (9, 23)];
-const NP: usize = POSITIONS.len();
-const NV: usize = RATES.len();
 
 /// W = I - gamma h J for one step length, reduced to the rates.
 ///
@@ -66,32 +132,38 @@ const NV: usize = RATES.len();
 /// h`; `S`, `K`, `C` the Jacobian's rate-to-position, position-to-rate and
 /// rate-to-rate blocks; positions never depend on positions). Eliminating the
 /// positions leaves `(I - gh C - gh^2 K S) x_v = b_v + gh K b_p` and then
-/// `x_p = b_p + gh S x_v`: a 10 x 10 factorisation instead of 21 x 21, and
-/// solves that are mostly vectorised matrix-vector products.
+/// `x_p = b_p + gh S x_v`: for the drive a 10 x 10 factorisation instead of
+/// 21 x 21, and solves that are mostly vectorised matrix-vector products.
+#[serde_as]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-struct Factorization {
+struct Factorization<const P: usize, const V: usize, const D: usize> {
     /// Step length (s); `None` when empty (not NaN: the state goes through
     /// serde formats that have no NaN).
     h: Option<f64>,
     /// LU of the reduced rate matrix (column-major, inverted diagonal) and pivots.
-    lu: [[f64; NV]; NV],
-    pivot: [usize; NV],
+    #[serde_as(as = "[[_; V]; V]")]
+    lu: [[f64; V]; V],
+    #[serde_as(as = "[_; V]")]
+    pivot: [usize; V],
     /// `gh K` by columns (one per position) and `gh S` by columns (one per rate).
-    gh_k: [[f64; NV]; NP],
-    gh_s: [[f64; NP]; NV],
-    /// Inverses of the four cross-LOA 2 x 2 blocks (row-major).
-    across: [[f64; 4]; ACROSS.len()],
+    #[serde_as(as = "[[_; V]; P]")]
+    gh_k: [[f64; V]; P],
+    #[serde_as(as = "[[_; P]; V]")]
+    gh_s: [[f64; P]; V],
+    /// Inverses of the decoupled 2 x 2 blocks (row-major).
+    #[serde_as(as = "[_; D]")]
+    decoupled: [[f64; 4]; D],
 }
 
-impl Factorization {
+impl<const P: usize, const V: usize, const D: usize> Factorization<P, V, D> {
     /// Checks a restored factorisation: finite entries, pivots in range, a
     /// positive step when there is one.
     fn check(&self) -> Result<(), String> {
         super::finite("lu", self.lu.iter().flatten())?;
         super::finite("gh_k", self.gh_k.iter().flatten())?;
         super::finite("gh_s", self.gh_s.iter().flatten())?;
-        super::finite("across", self.across.iter().flatten())?;
-        if self.pivot.iter().any(|&p| p >= NV) {
+        super::finite("decoupled", self.decoupled.iter().flatten())?;
+        if self.pivot.iter().any(|&p| p >= V) {
             return Err("a pivot index is out of range".into());
         }
         match self.h {
@@ -104,31 +176,38 @@ impl Factorization {
 
     const EMPTY: Self = Self {
         h: None,
-        lu: [[0.0; NV]; NV],
-        pivot: [0; NV],
-        gh_k: [[0.0; NV]; NP],
-        gh_s: [[0.0; NP]; NV],
-        across: [[0.0; 4]; ACROSS.len()],
+        lu: [[0.0; V]; V],
+        pivot: [0; V],
+        gh_k: [[0.0; V]; P],
+        gh_s: [[0.0; P]; V],
+        decoupled: [[0.0; 4]; D],
     };
 
-    /// W for step `h` from the row-major Jacobian `jacobian` (`t` for errors).
-    fn new(jacobian: &[f64], h: f64, t: f64) -> Result<Self, IntegrationError> {
+    /// W for step `h` from the row-major Jacobian `jacobian` of a system with
+    /// `N` states laid out as `S` says (`t` for errors).
+    fn new<const N: usize, S: SecondOrder<N, P, V, D>>(
+        jacobian: &[f64],
+        h: f64,
+        t: f64,
+    ) -> Result<Self, IntegrationError> {
+        let (positions, rates) = (S::POSITIONS, S::RATES);
         let gh = GAMMA * h;
-        let jac = |r: usize, c: usize| jacobian[r * STATES + c];
+        let jac = |r: usize, c: usize| jacobian[r * N + c];
         debug_assert!(
-            POSITIONS
+            positions
                 .iter()
-                .all(|&r| POSITIONS.iter().all(|&c| jac(r, c) == 0.0)),
+                .all(|&r| positions.iter().all(|&c| jac(r, c) == 0.0)),
             "positions depend only on rates"
         );
-        let gh_k: [[f64; NV]; NP] =
-            std::array::from_fn(|p| std::array::from_fn(|v| gh * jac(RATES[v], POSITIONS[p])));
-        let gh_s: [[f64; NP]; NV] =
-            std::array::from_fn(|v| std::array::from_fn(|p| gh * jac(POSITIONS[p], RATES[v])));
-        let mut reduced: [[f64; NV]; NV] = std::array::from_fn(|r| {
-            std::array::from_fn(|c| f64::from(u8::from(r == c)) - gh * jac(RATES[r], RATES[c]))
+        let gh_k: [[f64; V]; P] =
+            std::array::from_fn(|p| std::array::from_fn(|v| gh * jac(rates[v], positions[p])));
+        let gh_s: [[f64; P]; V] =
+            std::array::from_fn(|v| std::array::from_fn(|p| gh * jac(positions[p], rates[v])));
+        let mut reduced: [[f64; V]; V] = std::array::from_fn(|r| {
+            std::array::from_fn(|c| f64::from(u8::from(r == c)) - gh * jac(rates[r], rates[c]))
         });
-        // Minus gh K gh S; S holds little more than the kinematic ones.
+        // Minus gh K gh S; for the drive, S holds little more than the
+        // kinematic ones.
         for (c, s_column) in gh_s.iter().enumerate() {
             for (k_column, &s) in gh_k.iter().zip(s_column) {
                 if s != 0.0 {
@@ -138,13 +217,13 @@ impl Factorization {
                 }
             }
         }
-        let mut pivot = [0usize; NV];
+        let mut pivot = [0usize; V];
         if !factor(&mut reduced, &mut pivot) {
             return Err(IntegrationError::Singular { t });
         }
         let w = |r: usize, c: usize| -gh * jac(r, c) + f64::from(u8::from(r == c));
-        let mut across = [[0.0; 4]; ACROSS.len()];
-        for (inverse, &(x, v)) in across.iter_mut().zip(&ACROSS) {
+        let mut decoupled = [[0.0; 4]; D];
+        for (inverse, &(x, v)) in decoupled.iter_mut().zip(&S::DECOUPLED) {
             let (a, b, c, d) = (w(x, x), w(x, v), w(v, x), w(v, v));
             let det = a * d - b * c;
             if det == 0.0 {
@@ -158,14 +237,15 @@ impl Factorization {
             pivot,
             gh_k,
             gh_s,
-            across,
+            decoupled,
         })
     }
 
-    /// Solves W x = b in place.
-    fn solve(&self, b: &mut State) {
-        let b_p: [f64; NP] = std::array::from_fn(|i| b[POSITIONS[i]]);
-        let mut x_v: [f64; NV] = std::array::from_fn(|i| b[RATES[i]]);
+    /// Solves W x = b in place for a system laid out as `S` says.
+    fn solve<const N: usize, S: SecondOrder<N, P, V, D>>(&self, b: &mut [f64; N]) {
+        let (positions, rates) = (S::POSITIONS, S::RATES);
+        let b_p: [f64; P] = std::array::from_fn(|i| b[positions[i]]);
+        let mut x_v: [f64; V] = std::array::from_fn(|i| b[rates[i]]);
         for (column, &bp) in self.gh_k.iter().zip(&b_p) {
             for (x, k) in x_v.iter_mut().zip(column) {
                 *x += k * bp;
@@ -178,13 +258,13 @@ impl Factorization {
                 *x += s * xv;
             }
         }
-        for (&i, &x) in POSITIONS.iter().zip(&x_p) {
+        for (&i, &x) in positions.iter().zip(&x_p) {
             b[i] = x;
         }
-        for (&i, &x) in RATES.iter().zip(&x_v) {
+        for (&i, &x) in rates.iter().zip(&x_v) {
             b[i] = x;
         }
-        for (m, &(x, v)) in self.across.iter().zip(&ACROSS) {
+        for (m, &(x, v)) in self.decoupled.iter().zip(&S::DECOUPLED) {
             let (bx, bv) = (b[x], b[v]);
             b[x] = m[0] * bx + m[1] * bv;
             b[v] = m[2] * bx + m[3] * bv;
@@ -192,66 +272,104 @@ impl Factorization {
     }
 }
 
-/// Integrator state: everything needed to continue bit-exactly.
+/// Integrator state: everything needed to continue bit-exactly. A system of
+/// `N` states, `P` positions, `V` rates and `D` decoupled pairs
+/// ([`SecondOrder`]) with inputs `I` and branches `B`; by default the drive.
+#[serde_as]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Ros2 {
+#[serde(bound(
+    serialize = "I: Serialize, B: Serialize",
+    deserialize = "I: Deserialize<'de>, B: DeserializeOwned"
+))]
+pub struct Ros2<
+    const N: usize = STATES,
+    const P: usize = 11,
+    const V: usize = 10,
+    const D: usize = 4,
+    I = Inputs,
+    B = [Branch; 2],
+> {
     /// Current time (s).
     pub t: f64,
     /// Current state.
-    pub y: State,
+    #[serde_as(as = "[_; N]")]
+    pub y: [f64; N],
     /// f(y) under `inputs`.
-    f: State,
-    inputs: Inputs,
+    #[serde_as(as = "[_; N]")]
+    f: [f64; N],
+    inputs: I,
+    /// The step policy.
+    steps: Steps,
     /// Jacobian (row-major) and its age in steps.
     jacobian: Vec<f64>,
     jacobian_age: u32,
     /// Branch the Jacobian was taken on.
-    jacobian_branch: Track,
+    jacobian_branch: B,
     /// W = I - gamma h J factorised for the current step, and the previous one
     /// kept for reuse: the step alternates between a few lengths (coarse, fine,
     /// and the odd one at an event or output time).
-    current: Factorization,
-    spare: Factorization,
-    track: Track,
+    current: Factorization<P, V, D>,
+    spare: Factorization<P, V, D>,
+    track: Track<B>,
     /// Fine steps until this time (s).
     fine_until: f64,
 }
 
-impl Ros2 {
-    /// Checks a restored integrator against `params`: finite numbers, sizes,
-    /// the factorisations, and the stored derivative the drive's.
-    pub fn check(&self, params: &DriveParams) -> Result<(), String> {
+/// One trial step: the state at its end, the derivative there.
+struct Trial<const N: usize> {
+    y: [f64; N],
+    f: [f64; N],
+}
+
+impl<const N: usize, const P: usize, const V: usize, const D: usize, I, B> Ros2<N, P, V, D, I, B>
+where
+    I: Copy + PartialEq,
+    B: Copy + PartialEq,
+{
+    /// Checks a restored integrator against `system`: finite numbers, sizes,
+    /// the step policy, the factorisations, and the stored derivative the
+    /// system's.
+    pub fn check<S: SecondOrder<N, P, V, D, Inputs = I>>(&self, system: &S) -> Result<(), String> {
         super::finite("t", [&self.t, &self.fine_until])?;
         super::finite("y", &self.y)?;
         super::finite("f", &self.f)?;
-        if self.jacobian.len() != STATES * STATES {
+        let Steps { max, fine, ring } = self.steps;
+        if !([max, fine].iter().all(|h| h.is_finite() && *h > 0.0) && ring.is_finite()) {
+            return Err("the step policy is out of range".into());
+        }
+        if self.jacobian.len() != N * N {
             return Err(format!(
                 "the Jacobian has {} entries, not {}",
                 self.jacobian.len(),
-                STATES * STATES
+                N * N
             ));
         }
         super::finite("jacobian", &self.jacobian)?;
         self.current.check()?;
         self.spare.check()?;
-        let mut fresh = [0.0; STATES];
-        params.derivative(&self.y, &self.inputs, &mut fresh);
+        let mut fresh = [0.0; N];
+        system.derivative(&self.y, &self.inputs, &mut fresh);
         super::same_derivative(&self.f, &fresh)
     }
 
-    /// Starts at `(t, y)`.
-    pub fn new(params: &DriveParams, t: f64, y: State, inputs: Inputs) -> Self {
-        let mut f = [0.0; STATES];
-        let observation = params.derivative(&y, &inputs, &mut f);
-        let track = Track::new(params, &y, &observation);
+    /// Starts `system` at `(t, y)` stepping by `steps`.
+    pub fn new<S>(system: &S, t: f64, y: [f64; N], inputs: I, steps: Steps) -> Self
+    where
+        S: SecondOrder<N, P, V, D, Inputs = I>,
+        S::Switching: Switching<N, Branch = B>,
+    {
+        let mut f = [0.0; N];
+        system.derivative(&y, &inputs, &mut f);
+        let track = Track::new(system.switching(), &y);
         Self {
             t,
             y,
             f,
             inputs,
-            jacobian: vec![0.0; STATES * STATES],
+            steps,
+            jacobian: vec![0.0; N * N],
             jacobian_age: u32::MAX,
-            jacobian_branch: track,
+            jacobian_branch: track.branch,
             current: Factorization::EMPTY,
             spare: Factorization::EMPTY,
             track,
@@ -265,26 +383,25 @@ impl Ros2 {
     }
 
     /// Makes the Jacobian current (branch changed or aged) and W factorised for `h`.
-    fn prepare(&mut self, params: &DriveParams, h: f64) -> Result<(), IntegrationError> {
-        let stale = self.jacobian_age >= JACOBIAN_AGE
-            || self.jacobian_branch.branches != self.track.branches;
+    fn prepare<S: SecondOrder<N, P, V, D, Inputs = I>>(
+        &mut self,
+        system: &S,
+        h: f64,
+    ) -> Result<(), IntegrationError> {
+        let stale = self.jacobian_age >= JACOBIAN_AGE || self.jacobian_branch != self.track.branch;
         if stale {
-            let mut j: Matrix = [0.0; STATES * STATES];
-            params.jacobian(&self.y, &self.inputs, &mut j);
-            self.jacobian.copy_from_slice(&j);
+            system.jacobian(&self.y, &self.inputs, &mut self.jacobian);
             self.jacobian_age = 0;
-            self.jacobian_branch = self.track;
+            self.jacobian_branch = self.track.branch;
             self.track.stats.jacobians += 1;
-        }
-        if stale {
-            self.current = Factorization::new(&self.jacobian, h, self.t)?;
+            self.current = Factorization::new::<N, S>(&self.jacobian, h, self.t)?;
             self.spare = Factorization::EMPTY;
             self.track.stats.factorizations += 1;
         } else if Some(h) != self.current.h {
             if Some(h) == self.spare.h {
                 std::mem::swap(&mut self.current, &mut self.spare);
             } else {
-                let fresh = Factorization::new(&self.jacobian, h, self.t)?;
+                let fresh = Factorization::new::<N, S>(&self.jacobian, h, self.t)?;
                 self.spare = std::mem::replace(&mut self.current, fresh);
                 self.track.stats.factorizations += 1;
             }
@@ -292,64 +409,69 @@ impl Ros2 {
         Ok(())
     }
 
-    /// One step of size `h`: (new state, f there, observation there).
-    fn trial(
+    /// One step of size `h` from the current point.
+    fn trial<S: SecondOrder<N, P, V, D, Inputs = I>>(
         &mut self,
-        params: &DriveParams,
+        system: &S,
         h: f64,
-    ) -> Result<(State, State, crate::system::Observation), IntegrationError> {
-        self.prepare(params, h)?;
+    ) -> Result<Trial<N>, IntegrationError> {
+        self.prepare(system, h)?;
         let mut k1 = self.f;
-        self.current.solve(&mut k1);
-        let mut stage = [0.0; STATES];
-        for i in 0..STATES {
+        self.current.solve::<N, S>(&mut k1);
+        let mut stage = [0.0; N];
+        for i in 0..N {
             stage[i] = self.y[i] + h * k1[i];
         }
-        let mut k2 = [0.0; STATES];
-        params.derivative(&stage, &self.inputs, &mut k2);
-        for i in 0..STATES {
+        let mut k2 = [0.0; N];
+        system.derivative(&stage, &self.inputs, &mut k2);
+        for i in 0..N {
             k2[i] -= 2.0 * k1[i];
         }
-        self.current.solve(&mut k2);
-        let mut y_new = [0.0; STATES];
-        for i in 0..STATES {
-            y_new[i] = self.y[i] + h * (1.5 * k1[i] + 0.5 * k2[i]);
+        self.current.solve::<N, S>(&mut k2);
+        let mut y = [0.0; N];
+        for i in 0..N {
+            y[i] = self.y[i] + h * (1.5 * k1[i] + 0.5 * k2[i]);
         }
-        let mut f_new = [0.0; STATES];
-        let observation = params.derivative(&y_new, &self.inputs, &mut f_new);
+        let mut f = [0.0; N];
+        system.derivative(&y, &self.inputs, &mut f);
         self.track.stats.rhs_evaluations += 2;
-        if !y_new.iter().all(|v| v.is_finite()) {
+        if !y.iter().all(|v| v.is_finite()) {
             return Err(IntegrationError::NonFinite { t: self.t });
         }
-        Ok((y_new, f_new, observation))
+        Ok(Trial { y, f })
     }
 
     /// Integrates to `t_target` with `inputs` held.
-    pub fn advance_to(
+    pub fn advance_to<S>(
         &mut self,
-        params: &DriveParams,
+        system: &S,
         t_target: f64,
-        inputs: Inputs,
-    ) -> Result<(), IntegrationError> {
+        inputs: I,
+    ) -> Result<(), IntegrationError>
+    where
+        S: SecondOrder<N, P, V, D, Inputs = I>,
+        S::Switching: Switching<N, Branch = B>,
+    {
         if inputs != self.inputs {
             self.inputs = inputs;
-            params.derivative(&self.y, &self.inputs, &mut self.f);
+            system.derivative(&self.y, &self.inputs, &mut self.f);
             self.track.stats.rhs_evaluations += 1;
             self.jacobian_age = u32::MAX;
         }
+        let switching = system.switching();
         let mut budget = super::Budget::new(self.t, t_target);
         while let Some(remaining) = super::time_left(&mut self.t, t_target) {
             budget.spend(self.t)?;
             let step = if self.t < self.fine_until {
-                FINE_STEP
+                self.steps.fine
             } else {
-                MAX_STEP
+                self.steps.max
             };
             let h = step.min(remaining);
-            let (y_new, f_new, observation) = self.trial(params, h)?;
+            let trial = self.trial(system, h)?;
             let (y0, f0) = (self.y, self.f);
-            let hermite = |theta: f64| -> State {
-                // Cubic Hermite on (y0, f0) and (y_new, f_new).
+            let hermite = |theta: f64| -> [f64; N] {
+                // Cubic Hermite on (y0, f0) and the step's end.
                 let (t2, t3) = (theta * theta, theta * theta * theta);
                 let (h00, h10, h01, h11) = (
                     2.0 * t3 - 3.0 * t2 + 1.0,
@@ -358,46 +480,41 @@ impl Ros2 {
                     t3 - t2,
                 );
                 std::array::from_fn(|i| {
-                    h00 * y0[i] + h10 * h * f0[i] + h01 * y_new[i] + h11 * h * f_new[i]
+                    h00 * y0[i] + h10 * h * f0[i] + h01 * trial.y[i] + h11 * h * trial.f[i]
                 })
             };
-            let end = params.branches(&y_new);
-            if let Some(fraction) = self.track.first_change(params, h, end, hermite) {
+            let end = switching.branch(&trial.y);
+            if let Some(fraction) = self.track.first_change(switching, h, end, hermite) {
                 self.track.stats.events += 1;
                 if fraction < 1.0 {
                     // Redo the step to end just past the first branch change.
-                    let (y_e, f_e, obs_e) = self.trial(params, fraction * h)?;
-                    let end = params.branches(&y_e);
-                    self.commit(fraction * h, y_e, f_e, &obs_e, end);
+                    let short = self.trial(system, fraction * h)?;
+                    let end = switching.branch(&short.y);
+                    self.commit(switching, fraction * h, short, end);
                     continue;
                 }
             }
-            self.commit(h, y_new, f_new, &observation, end);
+            self.commit(switching, h, trial, end);
         }
         Ok(())
     }
 
-    /// Takes a step of length `h` to `y` (f(y) = `f`), ending on `branches`.
-    fn commit(
+    /// Takes a step of length `h` to `trial`, ending on `branch`.
+    fn commit<S: Switching<N, Branch = B>>(
         &mut self,
+        switching: &S,
         h: f64,
-        y: State,
-        f: State,
-        observation: &crate::system::Observation,
-        branches: [Branch; 2],
+        trial: Trial<N>,
+        branch: B,
     ) {
         self.t += h;
-        self.y = y;
-        self.f = f;
+        self.y = trial.y;
+        self.f = trial.f;
         self.jacobian_age = self.jacobian_age.saturating_add(1);
-        let before = self.track.branches;
-        self.track.accept(branches, observation);
-        if branches
-            .iter()
-            .zip(&before)
-            .any(|(a, b)| a.contacts != b.contacts)
-        {
-            self.fine_until = self.t + RING_TIME;
+        let before = self.track.branch;
+        self.track.accept(switching, branch);
+        if switching.impact(&before, &branch) {
+            self.fine_until = self.t + self.steps.ring;
         }
     }
 }
