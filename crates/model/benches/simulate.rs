@@ -4,28 +4,14 @@
 //! A plain harness: one run each is the measurement (criterion's repetitions
 //! would take minutes for no better figure).
 
+mod common;
+
 use std::sync::Arc;
 use std::time::Instant;
 
 use spurdyn_model::metrics::metrics;
-use spurdyn_model::{DriveParams, IntegratorKind, Sample, Simulation};
+use spurdyn_model::{DriveParams, IntegratorKind};
 use spurdyn_scenario::Scenario;
-
-fn run(
-    p: &Arc<DriveParams>,
-    kind: IntegratorKind,
-) -> (Vec<Sample>, f64, spurdyn_model::integrator::Stats) {
-    let start = Instant::now();
-    let mut sim = Simulation::new(p.clone(), kind);
-    let n = (p.t_end * p.output_rate).round() as usize;
-    let mut samples = Vec::with_capacity(n + 1);
-    for k in 0..=n {
-        sim.advance_to(k as f64 / p.output_rate)
-            .expect("paper-baseline integrates");
-        samples.push(sim.sample());
-    }
-    (samples, start.elapsed().as_secs_f64(), sim.stats())
-}
 
 fn main() {
     let preset = std::env::args()
@@ -40,7 +26,9 @@ fn main() {
     );
     let mut results = Vec::new();
     for kind in [IntegratorKind::REFERENCE, IntegratorKind::Fast] {
-        let (samples, wall, stats) = run(&p, kind);
+        let start = Instant::now();
+        let (samples, stats) = common::run(&p, kind).expect("the preset integrates");
+        let wall = start.elapsed().as_secs_f64();
         let m = metrics(&p, &samples, p.settle, p.t_end, p.output_rate).expect("metrics");
         println!(
             "{:>9}: wall {wall:7.3} s, steps {:>9}, rhs {:>9}, {:6.1} ns/rhs (all-in), LTE p-p {:.5e} rad, RMS {:.5e} rad",
