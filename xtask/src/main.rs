@@ -20,6 +20,11 @@ commands:
   fmu --all
           the same for all FMUs: SpurDynDrive, SpurDynMotor, SpurDynSolarWing
   docs    regenerate docs/scenario-keys.md from the scenario key schema
+  accuracy [--seeds N] [--t-end S] [--cases a,b,...] [--pointwise-seeds K] [--out DIR]
+          the fast integrator against the reference over error seeds, in
+          distribution (cargo bench -p spurdyn-model --bench accuracy -- ARGS;
+          `cargo xtask accuracy --help` for the options); writes
+          target/accuracy/accuracy.md and accuracy.json
   help    this text";
 
 /// The workspace root (xtask lives one level below it).
@@ -71,6 +76,14 @@ fn docs() -> Result<(), String> {
     run_with(&cargo, &args, &[("SPURDYN_WRITE_DOCS", "1")])
 }
 
+/// The ensemble accuracy benchmark (crates/model/benches/accuracy.rs), its
+/// options passed through.
+fn accuracy(options: &[String]) -> Result<(), String> {
+    let mut args = vec!["bench", "-p", "spurdyn-model", "--bench", "accuracy", "--"];
+    args.extend(options.iter().map(String::as_str));
+    cargo(&args)
+}
+
 fn test() -> Result<(), String> {
     cargo(&["fmt", "--all", "--", "--check"])?;
     cargo(&[
@@ -108,6 +121,7 @@ fn main() -> ExitCode {
     let result = match command.as_deref() {
         Some("test") => test(),
         Some("docs") => docs(),
+        Some("accuracy") => accuracy(&args.collect::<Vec<_>>()),
         Some("fmu") => match args.next().as_deref() {
             None => fmu::package_default().map(|_| ()),
             Some("--all") => fmu::package_all().map(|_| ()),
