@@ -41,8 +41,9 @@ use cpu_time::ThreadTime;
 use rayon::prelude::*;
 use serde::Serialize;
 use spurdyn_model::integrator::Stats;
+use spurdyn_model::integrator::rosenbrock::Steps;
 use spurdyn_model::metrics::{Metrics, metrics};
-use spurdyn_model::{DriveParams, IntegratorKind};
+use spurdyn_model::{DriveParams, IntegratorKind, Simulation};
 use spurdyn_scenario::{Edit, Scenario};
 use statrs::statistics::Statistics;
 
@@ -58,6 +59,9 @@ options:
                        torque, torque-sine, sine-load, stiff
   --pointwise-seeds K  seeds whose reference also runs at tolerance scale 0.1 for
                        the pointwise comparison, at most N (default 4)
+  --fast-steps M,F,R   the fast integrator's step policy in us: largest step,
+                       fine step, how long fine steps follow an impact
+                       (default: the drive's, 100,5,100)
   --out DIR            where accuracy.md and accuracy.json go, a relative DIR from
                        the workspace root (default target/accuracy)
   --help               this text";
@@ -160,6 +164,7 @@ struct Options {
     t_end: Option<f64>,
     cases: Vec<&'static Case>,
     pointwise_seeds: u32,
+    fast_steps: Steps,
     out: PathBuf,
 }
 
@@ -188,6 +193,7 @@ fn parse_options(args: impl IntoIterator<Item = String>) -> Result<Option<Option
         t_end: None,
         cases: CASES.iter().collect(),
         pointwise_seeds: 4,
+        fast_steps: Steps::DRIVE,
         out: PathBuf::from("target/accuracy"),
     };
     let mut args = args.into_iter().peekable();
@@ -240,6 +246,10 @@ fn parse_options(args: impl IntoIterator<Item = String>) -> Result<Option<Option
             "--pointwise-seeds" => {
                 options.pointwise_seeds = value(&name, raw(), "a whole number of seeds >= 0")?;
             }
+            "--fast-steps" => {
+                let list: String = value(&name, raw(), "M,F,R in microseconds")?;
+                options.fast_steps = fast_steps(&list)?;
+            }
             "--out" => options.out = PathBuf::from(value::<String>(&name, raw(), "a directory")?),
             _ => return Err(format!("unknown argument `{name}`")),
         }
@@ -252,6 +262,37 @@ fn parse_options(args: impl IntoIterator<Item = String>) -> Result<Option<Option
     }
     options.out = workspace_root().join(&options.out);
     Ok(Some(options))
+}
+
+/// The step policy `M,F,R` (us): positive steps, a ring time >= 0.
+fn fast_steps(list: &str) -> Result<Steps, String> {
+    let bad = || {
+        format!(
+            "--fast-steps {list}: expected three numbers in us, M,F,R (largest step > 0, fine step > 0, ring time >= 0)"
+        )
+    };
+    let us: Vec<f64> = list
+        .split(',')
+        .map(|v| v.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| bad())?;
+    match us[..] {
+        [max, fine, ring]
+            if max.is_finite()
+                && max > 0.0
+                && fine.is_finite()
+                && fine > 0.0
+                && ring.is_finite()
+                && ring >= 0.0 =>
+        {
+            Ok(Steps {
+                max: max * 1e-6,
+                fine: fine * 1e-6,
+                ring: ring * 1e-6,
+            })
+        }
+        _ => Err(bad()),
+    }
 }
 
 /// The drive of `case` with error seed `seed` and the run time `t_end` (the
@@ -283,13 +324,15 @@ enum Role {
 }
 
 impl Role {
-    fn kind(self) -> IntegratorKind {
+    /// A run of `p` by this role's integrator, the fast one stepping by `steps`.
+    fn simulation(self, p: &Arc<DriveParams>, steps: Steps) -> Simulation {
+        let reference = |tolerance_scale| {
+            Simulation::new(p.clone(), IntegratorKind::Reference { tolerance_scale })
+        };
         match self {
-            Role::Fast => IntegratorKind::Fast,
-            Role::Reference => IntegratorKind::REFERENCE,
-            Role::Fine => IntegratorKind::Reference {
-                tolerance_scale: FINE_TOLERANCE,
-            },
+            Role::Fast => Simulation::fast_with_steps(p.clone(), steps),
+            Role::Reference => reference(1.0),
+            Role::Fine => reference(FINE_TOLERANCE),
         }
     }
 
@@ -318,9 +361,9 @@ struct Run {
 }
 
 /// Runs `p` with `role`'s integrator; keeps the LTE series if `keep_lte`.
-fn execute(p: &Arc<DriveParams>, role: Role, keep_lte: bool) -> Result<Run, String> {
+fn execute(p: &Arc<DriveParams>, role: Role, steps: Steps, keep_lte: bool) -> Result<Run, String> {
     let start = ThreadTime::now();
-    let (samples, stats) = common::run(p, role.kind()).map_err(|e| e.to_string())?;
+    let (samples, stats) = common::run(role.simulation(p, steps)).map_err(|e| e.to_string())?;
     let cpu_s = start.elapsed().as_secs_f64();
     let metrics = metrics(p, &samples, p.settle, p.t_end, p.output_rate)
         .map_err(|e| format!("metrics: {e}"))?;
@@ -1070,7 +1113,12 @@ fn run(options: &Options) -> Result<(), String> {
         .par_iter()
         .with_max_len(1)
         .map(|&(c, seed, role, keep)| {
-            let result = execute(&drives[c][seed as usize - 1], role, keep);
+            let result = execute(
+                &drives[c][seed as usize - 1],
+                role,
+                options.fast_steps,
+                keep,
+            );
             let k = done.fetch_add(1, Ordering::Relaxed) + 1;
             let how = match &result {
                 Ok(run) => format!("{:.2} s CPU", run.cpu_s),

@@ -10,7 +10,7 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use spurdyn_model::metrics::metrics;
-use spurdyn_model::{DriveParams, IntegratorKind};
+use spurdyn_model::{DriveParams, IntegratorKind, Simulation};
 use spurdyn_scenario::Scenario;
 
 fn main() {
@@ -27,7 +27,8 @@ fn main() {
     let mut results = Vec::new();
     for kind in [IntegratorKind::REFERENCE, IntegratorKind::Fast] {
         let start = Instant::now();
-        let (samples, stats) = common::run(&p, kind).expect("the preset integrates");
+        let (samples, stats) =
+            common::run(Simulation::new(p.clone(), kind)).expect("the preset integrates");
         let wall = start.elapsed().as_secs_f64();
         let m = metrics(&p, &samples, p.settle, p.t_end, p.output_rate).expect("metrics");
         println!(

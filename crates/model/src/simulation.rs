@@ -195,6 +195,21 @@ impl Simulation {
         }
     }
 
+    /// A run of `params` like [`Simulation::new`] by the fast integrator
+    /// stepping by `steps` instead of [`Steps::DRIVE`]: for studies of its
+    /// step policy against the reference (`cargo xtask accuracy
+    /// --fast-steps`).
+    pub fn fast_with_steps(params: Arc<DriveParams>, steps: Steps) -> Self {
+        let inputs = Inputs::nominal(&params);
+        let y = params.initial_state(0.0, inputs.omega_ref, inputs.load_torque);
+        let integrator =
+            Integrator::Fast(Box::new(Ros2::new(params.as_ref(), 0.0, y, inputs, steps)));
+        Self {
+            params,
+            state: SimulationState { integrator, inputs },
+        }
+    }
+
     /// A run continuing from a saved state; a state that does not hold
     /// together (non-finite numbers, sizes, another drive) is refused.
     pub fn restore(params: Arc<DriveParams>, state: SimulationState) -> Result<Self, String> {
