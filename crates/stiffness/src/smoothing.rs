@@ -32,12 +32,15 @@ impl Smoothing {
         if s < self.start || s > self.end {
             return 0.0;
         }
-        if self.ramp == 0.0 {
+        let (entered, left) = (s - self.start, self.end - s);
+        // Off the ramps (and for a zero ramp) the weight is 1 without the two
+        // divisions: a quotient x / ramp is at least 1 exactly when x >= ramp,
+        // so this is the value the smoothstep below gives there, bit for bit.
+        if entered >= self.ramp && left >= self.ramp {
             return 1.0;
         }
-        let a = ((s - self.start) / self.ramp)
-            .min((self.end - s) / self.ramp)
-            .min(1.0);
+        // Here one quotient is below 1, so their minimum is too.
+        let a = (entered / self.ramp).min(left / self.ramp);
         a * a * (3.0 - 2.0 * a)
     }
 
@@ -73,6 +76,25 @@ mod tests {
         let [a, b, c, d] = w.breakpoints();
         let total = integrate(|s| w.weight(s), a, b) + (c - b) + integrate(|s| w.weight(s), c, d);
         assert!((total - 1.9).abs() < 1e-13);
+    }
+
+    #[test]
+    fn weight_is_the_smoothstep_of_the_nearer_end_bit_for_bit() {
+        // The closed form without the shortcut off the ramps.
+        let w = Smoothing::new(1.0, 3.0, 0.1);
+        let direct = |s: f64| {
+            let a = ((s - 1.0) / 0.1).min((3.0 - s) / 0.1).min(1.0);
+            a * a * (3.0 - 2.0 * a)
+        };
+        let ends = [1.0, 1.1, 2.9, 3.0];
+        let near_ends = ends.iter().flat_map(|&e: &f64| {
+            [-2.0, -1.0, 0.0, 1.0, 2.0]
+                .map(|ulps| f64::from_bits((e.to_bits() as i64 + ulps as i64) as u64))
+        });
+        let spread = (0..=4000).map(|i| 1.0 + 2.0 * f64::from(i) / 4000.0);
+        for s in near_ends.chain(spread).filter(|s| (1.0..=3.0).contains(s)) {
+            assert_eq!(w.weight(s).to_bits(), direct(s).to_bits(), "at {s}");
+        }
     }
 
     #[test]
