@@ -17,11 +17,53 @@ pub const TABLE_TOLERANCE: f64 = 1e-8;
 /// Coarsest and finest grids tried (intervals).
 const INTERVALS: (usize, usize) = (32, 1 << 16);
 
+/// A uniform grid on `[start, end]`: where a point falls on it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Grid {
+    start: f64,
+    end: f64,
+    inverse_step: f64,
+    intervals: usize,
+}
+
+/// The four nodes and Lagrange weights that interpolate at one point of a
+/// [`Grid`]. Tables on the same grid read one stencil: a lookup of several
+/// functions at one point then computes the weights once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stencil {
+    first: usize,
+    weights: [f64; 4],
+}
+
+impl Grid {
+    /// The stencil at `s` (the end cells' cubics extend slightly beyond the range).
+    #[inline]
+    pub fn stencil(&self, s: f64) -> Stencil {
+        let t = (s - self.start) * self.inverse_step;
+        let last = self.intervals - 2;
+        // Truncation instead of floor: they differ only for t < 0, which the
+        // clamp maps to the first cell either way (and it avoids a libm call).
+        let i = (t as isize).clamp(1, last as isize) as usize;
+        let u = t - i as f64;
+        let (um1, up1, um2) = (u - 1.0, u + 1.0, u - 2.0);
+        // Lagrange weights for nodes at -1, 0, 1, 2.
+        let weights = [
+            -u * um1 * um2 / 6.0,
+            up1 * um1 * um2 / 2.0,
+            -up1 * u * um2 / 2.0,
+            up1 * u * um1 / 6.0,
+        ];
+        Stencil {
+            first: i - 1,
+            weights,
+        }
+    }
+}
+
 /// A tabulated function on `[start, end]`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Table {
-    start: f64,
-    inverse_step: f64,
+    grid: Grid,
     values: Vec<f64>,
     /// Largest error seen at the check points, relative to the largest |value|.
     pub max_relative_error: f64,
@@ -31,13 +73,28 @@ impl Table {
     /// Tabulates `f` on `[start, end]` (end > start), doubling the grid until
     /// the check passes.
     pub fn new(f: impl Fn(f64) -> f64, start: f64, end: f64) -> Self {
-        let mut n = INTERVALS.0;
+        Self::refined_from(f, start, end, INTERVALS.0)
+    }
+
+    /// Tabulates `f` on `grid` (another table's) if the check passes there,
+    /// else on the first finer grid that passes: a companion of that table
+    /// shares its stencils whenever `f` is no harder to tabulate.
+    pub fn on_grid_or_finer(f: impl Fn(f64) -> f64, grid: &Grid) -> Self {
+        Self::refined_from(f, grid.start, grid.end, grid.intervals)
+    }
+
+    fn refined_from(f: impl Fn(f64) -> f64, start: f64, end: f64, intervals: usize) -> Self {
+        let mut n = intervals;
         loop {
             let step = (end - start) / n as f64;
             let values: Vec<f64> = (0..=n).map(|i| f(start + i as f64 * step)).collect();
             let mut table = Self {
-                start,
-                inverse_step: 1.0 / step,
+                grid: Grid {
+                    start,
+                    end,
+                    inverse_step: 1.0 / step,
+                    intervals: n,
+                },
                 values,
                 max_relative_error: 0.0,
             };
@@ -57,27 +114,28 @@ impl Table {
 
     /// Number of grid intervals.
     pub fn intervals(&self) -> usize {
-        self.values.len() - 1
+        self.grid.intervals
+    }
+
+    /// The grid the table is sampled on.
+    pub fn grid(&self) -> &Grid {
+        &self.grid
     }
 
     /// The interpolated value at `s` (extrapolates the end cubic slightly beyond
     /// the range).
     #[inline]
     pub fn at(&self, s: f64) -> f64 {
-        let t = (s - self.start) * self.inverse_step;
-        let last = self.values.len() - 3;
-        // Truncation instead of floor: they differ only for t < 0, which the
-        // clamp maps to the first cell either way (and it avoids a libm call).
-        let i = (t as isize).clamp(1, last as isize) as usize;
-        let u = t - i as f64;
-        let v = &self.values[i - 1..i + 3];
-        let (um1, up1, um2) = (u - 1.0, u + 1.0, u - 2.0);
-        // Lagrange weights for nodes at -1, 0, 1, 2.
-        let w0 = -u * um1 * um2 / 6.0;
-        let w1 = up1 * um1 * um2 / 2.0;
-        let w2 = -up1 * u * um2 / 2.0;
-        let w3 = up1 * u * um1 / 6.0;
-        w0 * v[0] + w1 * v[1] + w2 * v[2] + w3 * v[3]
+        self.read(&self.grid.stencil(s))
+    }
+
+    /// The interpolated value at the point of `stencil`, a stencil of this
+    /// table's grid.
+    #[inline]
+    pub fn read(&self, stencil: &Stencil) -> f64 {
+        let v = &self.values[stencil.first..stencil.first + 4];
+        let w = &stencil.weights;
+        w[0] * v[0] + w[1] * v[1] + w[2] * v[2] + w[3] * v[3]
     }
 }
 
@@ -94,6 +152,28 @@ mod tests {
             let s = -1.0 + 3.0 * i as f64 / 100.0;
             assert!((t.at(s) - f(s)).abs() < 1e-13);
         }
+    }
+
+    #[test]
+    fn a_companion_shares_the_grid_and_its_stencils_unless_it_needs_a_finer_one() {
+        let base = Table::new(|s: f64| 1.0 + 0.5 * (7.0 * s).sin(), 0.0, 1.0);
+        let easy = Table::on_grid_or_finer(|s: f64| (5.0 * s).cos(), base.grid());
+        assert_eq!(easy.grid(), base.grid());
+        // The same bits as a table of the same function refined on its own
+        // from the same grid size.
+        assert_eq!(
+            easy.values,
+            Table::new(|s: f64| (5.0 * s).cos(), 0.0, 1.0).values
+        );
+        for i in 0..=1000 {
+            let s = -0.01 + 1.02 * f64::from(i) / 1000.0;
+            let stencil = base.grid().stencil(s);
+            assert_eq!(easy.read(&stencil).to_bits(), easy.at(s).to_bits());
+            assert_eq!(base.read(&stencil).to_bits(), base.at(s).to_bits());
+        }
+        let hard = Table::on_grid_or_finer(|s: f64| (300.0 * s).sin(), base.grid());
+        assert!(hard.intervals() > base.intervals());
+        assert!(hard.max_relative_error <= TABLE_TOLERANCE);
     }
 
     #[test]
