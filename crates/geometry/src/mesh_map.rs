@@ -146,12 +146,8 @@ impl MeshMap {
     /// active while that is at most `s_E`.
     pub fn slots(&self, pos: MeshPosition) -> ActiveSlots {
         let mut out = ActiveSlots::default();
-        // Tooth numbers of slot 0, then one fewer per slot with wrap-around (two
-        // integer divisions per call instead of two per slot).
-        let mut pinion = pos.cycle.rem_euclid(i64::from(self.teeth_pinion)) as u32;
-        let mut wheel = (pos.cycle + i64::from(self.wheel_offset))
-            .rem_euclid(i64::from(self.teeth_wheel)) as u32;
-        for k in 0..MAX_SLOTS {
+        let teeth = self.teeth(pos);
+        for (k, (pinion, wheel)) in teeth.into_iter().enumerate() {
             let s = self.contact_start + (pos.fraction + k as f64) * self.base_pitch;
             if s > self.contact_end {
                 break;
@@ -163,6 +159,22 @@ impl MeshMap {
                 wheel_tooth: wheel,
             };
             out.len = k + 1;
+        }
+        out
+    }
+
+    /// The pinion and wheel tooth of every slot k < `MAX_SLOTS` at `pos`,
+    /// active or not: `((N - k) mod z_p, (N - k + n0) mod z_w)`.
+    #[inline]
+    pub fn teeth(&self, pos: MeshPosition) -> [(u32, u32); MAX_SLOTS] {
+        // Tooth numbers of slot 0, then one fewer per slot with wrap-around (two
+        // integer divisions per call instead of two per slot).
+        let mut pinion = pos.cycle.rem_euclid(i64::from(self.teeth_pinion)) as u32;
+        let mut wheel = (pos.cycle + i64::from(self.wheel_offset))
+            .rem_euclid(i64::from(self.teeth_wheel)) as u32;
+        let mut out = [(0, 0); MAX_SLOTS];
+        for slot in &mut out {
+            *slot = (pinion, wheel);
             pinion = if pinion == 0 {
                 self.teeth_pinion - 1
             } else {

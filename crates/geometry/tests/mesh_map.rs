@@ -193,3 +193,20 @@ fn tooth_angle_offsets_place_the_teeth_in_mesh() {
         }
     }
 }
+
+#[test]
+fn teeth_of_every_slot_are_the_cycle_minus_the_slot_modulo_the_tooth_counts() {
+    let pair = pair2();
+    let map = MeshMap::new(&pair, 0.0, 7);
+    for cycle in (-1000..1000).chain([i64::MIN / 4, i64::MAX / 4]) {
+        let teeth = map.teeth(MeshPosition {
+            cycle,
+            fraction: 0.5,
+        });
+        for (k, (pinion, wheel)) in teeth.into_iter().enumerate() {
+            let n = i128::from(cycle) - k as i128;
+            assert_eq!(i128::from(pinion), n.rem_euclid(18));
+            assert_eq!(i128::from(wheel), (n + 7).rem_euclid(360));
+        }
+    }
+}

@@ -15,9 +15,8 @@ use spurdyn_geometry::mesh_map::MAX_SLOTS;
 use spurdyn_geometry::{MeshMap, MeshPosition};
 use spurdyn_scenario::DriveGeometry;
 use spurdyn_scenario::resolved::{ContactModel, ErrorsShown};
-use spurdyn_stiffness::MeshStiffness;
 use spurdyn_stiffness::damping::equivalent_mass;
-use spurdyn_stiffness::table::Table;
+use spurdyn_stiffness::{Companion, MeshStiffness};
 
 /// The mesh force and what went into it.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -68,9 +67,10 @@ pub struct MeshModel {
     /// Cycle-mean stiffness (N/m).
     #[serde(rename = "mean_stiffness_n_per_m")]
     pub mean_stiffness: f64,
-    /// Pinion + wheel profile error as a function of the LOA position.
+    /// Pinion + wheel profile error as a function of the LOA position,
+    /// tabulated on the stiffness table's grid.
     #[serde(skip)]
-    profile: Table,
+    profile: Companion,
     /// Index error by pinion tooth (m).
     #[serde(skip)]
     index_pinion: Vec<f64>,
@@ -109,23 +109,19 @@ impl MeshModel {
         let errors = geometry.pair_errors(index);
         let loa = pair.loa_length;
         let (pe_p, pe_w) = (pinion_shown.profile, wheel_shown.profile);
-        let profile = Table::new(
-            |s| {
-                let p = if pe_p {
-                    errors.pinion.profile_at(s)
-                } else {
-                    0.0
-                };
-                let w = if pe_w {
-                    errors.wheel.profile_at(loa - s)
-                } else {
-                    0.0
-                };
-                p + w
-            },
-            pair.contact_start,
-            pair.contact_end,
-        );
+        let profile = stiffness.companion(|s| {
+            let p = if pe_p {
+                errors.pinion.profile_at(s)
+            } else {
+                0.0
+            };
+            let w = if pe_w {
+                errors.wheel.profile_at(loa - s)
+            } else {
+                0.0
+            };
+            p + w
+        });
         let index_table = |enabled: bool, table: &[f64]| {
             if enabled {
                 table.to_vec()
@@ -166,15 +162,17 @@ impl MeshModel {
     }
 
     /// Per-slot stiffness and composite error at `pos`, and the slot count.
+    /// The stiffness and the profile error come from one lookup on one grid
+    /// (see `MeshStiffness::at_with`).
     #[inline]
     fn slots(&self, pos: MeshPosition) -> ([f64; MAX_SLOTS], [f64; MAX_SLOTS], usize) {
-        let value = self.stiffness.at(pos.fraction);
-        let slots = self.map.slots(pos);
+        let (value, profile) = self.stiffness.at_with(pos.fraction, &self.profile);
+        let teeth = self.map.teeth(pos);
         let mut errors = [0.0; MAX_SLOTS];
-        for (k, slot) in slots.iter().enumerate() {
-            errors[k] = self.profile.at(slot.position)
-                + self.index_pinion[slot.pinion_tooth as usize]
-                + self.index_wheel[slot.wheel_tooth as usize];
+        for k in 0..value.count {
+            let (pinion, wheel) = teeth[k];
+            errors[k] =
+                profile[k] + self.index_pinion[pinion as usize] + self.index_wheel[wheel as usize];
         }
         (value.slots, errors, value.count)
     }

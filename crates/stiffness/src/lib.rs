@@ -25,6 +25,6 @@ pub mod table;
 pub mod tooth;
 
 pub use iso6336::IsoStiffness;
-pub use mesh::{MeshStiffness, MeshValue, StiffnessError, StiffnessModel};
+pub use mesh::{Companion, MeshStiffness, MeshValue, StiffnessError, StiffnessModel};
 pub use pem::{PairCompliance, PemOptions, PemPair};
 pub use tooth::{ConstantSection, ModulusConvention, ToothCompliance, ToothModel};

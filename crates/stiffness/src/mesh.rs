@@ -68,6 +68,36 @@ pub struct MeshStiffness {
     mean: f64,
 }
 
+/// A function of the LOA position tabulated alongside a mesh stiffness (the
+/// dynamic model's profile error), read at every slot by
+/// [`MeshStiffness::at_with`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Companion {
+    table: Table,
+    /// `table` is on the single-pair stiffness table's grid: one stencil
+    /// serves both.
+    shared: bool,
+}
+
+impl Companion {
+    /// The value at LOA position `s`.
+    pub fn at(&self, s: f64) -> f64 {
+        self.table.at(s)
+    }
+
+    /// The table it reads.
+    pub fn table(&self) -> &Table {
+        &self.table
+    }
+}
+
+/// A slot's stiffness from its weight `w` and single-pair stiffness `k_t`,
+/// which is not read where the weight vanishes.
+#[inline]
+fn weighted(w: f64, k_t: impl FnOnce() -> f64) -> f64 {
+    if w == 0.0 { 0.0 } else { w * k_t() }
+}
+
 /// Why a mesh stiffness cannot be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum StiffnessError {
@@ -181,8 +211,7 @@ impl MeshStiffness {
     /// `s` (for the constant model, the weight times `k`).
     #[inline]
     pub fn slot(&self, s: f64) -> f64 {
-        let w = self.smoothing.weight(s);
-        if w == 0.0 { 0.0 } else { w * self.single.at(s) }
+        weighted(self.smoothing.weight(s), || self.single.at(s))
     }
 
     /// The unsmoothed single-pair stiffness `k_t(s)` (N/m).
@@ -193,13 +222,53 @@ impl MeshStiffness {
     /// The mesh stiffness at cycle fraction `fraction` in `[0, 1)`.
     #[inline]
     pub fn at(&self, fraction: f64) -> MeshValue {
+        self.sum_slots(fraction, |_, s| self.slot(s))
+    }
+
+    /// `f` tabulated over the path of contact as a [`Companion`] of this
+    /// stiffness: on the single-pair table's grid when `f` meets the table
+    /// tolerance there (else on the first finer grid that does).
+    pub fn companion(&self, f: impl Fn(f64) -> f64) -> Companion {
+        let table = match &self.single {
+            SinglePair::Table(t) => Table::on_grid_or_finer(f, t.grid()),
+            SinglePair::Uniform(_) => Table::new(f, self.contact_start, self.contact_end),
+        };
+        let shared = matches!(&self.single, SinglePair::Table(t) if t.grid() == table.grid());
+        Companion { table, shared }
+    }
+
+    /// The mesh stiffness at cycle fraction `fraction` and `companion` at each
+    /// slot's position (slot 0 first, zero beyond the count): the same values
+    /// as [`MeshStiffness::at`] and [`Companion::at`], with one interpolation
+    /// stencil per slot for both when they share a grid.
+    #[inline]
+    pub fn at_with(&self, fraction: f64, companion: &Companion) -> (MeshValue, [f64; MAX_SLOTS]) {
+        let mut values = [0.0; MAX_SLOTS];
+        let mesh = self.sum_slots(fraction, |k, s| match &self.single {
+            SinglePair::Table(t) if companion.shared => {
+                let stencil = t.grid().stencil(s);
+                values[k] = companion.table.read(&stencil);
+                weighted(self.smoothing.weight(s), || t.read(&stencil))
+            }
+            _ => {
+                values[k] = companion.table.at(s);
+                self.slot(s)
+            }
+        });
+        (mesh, values)
+    }
+
+    /// The slots' stiffness `slot(k, s)` at `fraction`, summed (and, for the
+    /// constant model, scaled to the constant total).
+    #[inline]
+    fn sum_slots(&self, fraction: f64, mut slot: impl FnMut(usize, f64) -> f64) -> MeshValue {
         let mut out = MeshValue::default();
         for k in 0..MAX_SLOTS {
             let s = self.contact_start + (fraction + k as f64) * self.base_pitch;
             if s > self.contact_end {
                 break;
             }
-            out.slots[k] = self.slot(s);
+            out.slots[k] = slot(k, s);
             out.total += out.slots[k];
             out.count = k + 1;
         }

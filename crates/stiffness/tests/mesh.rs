@@ -130,3 +130,35 @@ fn mesh_cycle_mean_matches_a_brute_force_average() {
         mesh.mean()
     );
 }
+
+#[test]
+fn one_lookup_with_a_companion_gives_the_bits_of_two_separate_lookups() {
+    let p = paper_pair(0);
+    let profile = |s: f64| 2e-6 * (4000.0 * s).sin() + 1e-3 * s;
+    // Hard to tabulate: needs a finer grid than the stiffness table's.
+    let wiggly = |s: f64| 1e-6 * (2e6 * s).sin();
+    let meshes = [
+        MeshStiffness::pem(&p, &pem(&p), 0.01).unwrap(),
+        MeshStiffness::iso6336(&p, 4e7, 0.01).unwrap(),
+        MeshStiffness::constant(&p, 7e7, 0.01).unwrap(),
+    ];
+    for mesh in &meshes {
+        for (f, easy) in [(&profile as &dyn Fn(f64) -> f64, true), (&wiggly, false)] {
+            let companion = mesh.companion(f);
+            if let Some((n, _)) = mesh.table_resolution() {
+                // An easy companion lands on the stiffness table's grid, a
+                // hard one on a finer grid.
+                assert_eq!(companion.table().intervals() == n, easy);
+            }
+            for fraction in positions(2000) {
+                let (value, values) = mesh.at_with(fraction, &companion);
+                assert_eq!(value, mesh.at(fraction));
+                let slots = MeshMap::new(&p, 0.0, 0).slots(MeshPosition { cycle: 3, fraction });
+                for (k, slot) in slots.iter().enumerate() {
+                    assert_eq!(values[k].to_bits(), companion.at(slot.position).to_bits());
+                }
+                assert!(values[slots.len()..].iter().all(|v| *v == 0.0));
+            }
+        }
+    }
+}
