@@ -42,6 +42,10 @@ pub struct Branch {
     pub contacts: u8,
 }
 
+/// Per-slot stiffness (N/m) and composite error (m) at one mesh position,
+/// slot 0 first, and the number of slots on the path of contact.
+type SlotValues = ([f64; MAX_SLOTS], [f64; MAX_SLOTS], usize);
+
 /// The spring part of the force law at one point.
 struct Spring {
     /// Spring force (N).
@@ -165,7 +169,7 @@ impl MeshModel {
     /// The stiffness and the profile error come from one lookup on one grid
     /// (see `MeshStiffness::at_with`).
     #[inline]
-    fn slots(&self, pos: MeshPosition) -> ([f64; MAX_SLOTS], [f64; MAX_SLOTS], usize) {
+    fn slots(&self, pos: MeshPosition) -> SlotValues {
         let (value, profile) = self.stiffness.at_with(pos.fraction, &self.profile);
         let teeth = self.map.teeth(pos);
         let mut errors = [0.0; MAX_SLOTS];
@@ -189,10 +193,10 @@ impl MeshModel {
         }
     }
 
-    /// The spring part of the force law at `pos` for approach `delta`.
+    /// The spring part of the force law on the slots `(k, e, n)` (of
+    /// [`MeshModel::slots`]) for approach `delta`.
     #[inline]
-    fn spring(&self, pos: MeshPosition, delta: f64) -> Spring {
-        let (k, e, n) = self.slots(pos);
+    fn spring(&self, (k, e, n): SlotValues, delta: f64) -> Spring {
         let total: f64 = k[..n].iter().sum();
         let error = if total > 0.0 {
             k[..n].iter().zip(&e[..n]).map(|(k, e)| k * e).sum::<f64>() / total
@@ -233,7 +237,7 @@ impl MeshModel {
     /// The mesh force at `pos` for approach `delta` (m) and its rate (m/s).
     #[inline]
     pub fn force(&self, pos: MeshPosition, delta: f64, delta_rate: f64) -> MeshForce {
-        let spring = self.spring(pos, delta);
+        let spring = self.spring(self.slots(pos), delta);
         let damping = self.damping(spring.stiffness) * delta_rate;
         MeshForce {
             force: combine(spring.force, damping),
@@ -252,7 +256,7 @@ impl MeshModel {
             force: spring,
             stiffness,
             ..
-        } = self.spring(pos, delta);
+        } = self.spring(self.slots(pos), delta);
         let c = self.damping(stiffness);
         let damping = c * delta_rate;
         // The branches of `combine`: sum, damping capped at the spring part, or
@@ -287,7 +291,7 @@ impl MeshModel {
                 }
             }
             ContactModel::Weighted => {
-                let spring = self.spring(pos, delta);
+                let spring = self.spring((k, e, n), delta);
                 contacts = flank(spring.total, spring.force);
             }
         }
