@@ -15,9 +15,8 @@ use spurdyn_geometry::mesh_map::MAX_SLOTS;
 use spurdyn_geometry::{MeshMap, MeshPosition};
 use spurdyn_scenario::DriveGeometry;
 use spurdyn_scenario::resolved::{ContactModel, ErrorsShown};
-use spurdyn_stiffness::MeshStiffness;
 use spurdyn_stiffness::damping::equivalent_mass;
-use spurdyn_stiffness::table::Table;
+use spurdyn_stiffness::{Companion, MeshStiffness};
 
 /// The mesh force and what went into it.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -28,8 +27,6 @@ pub struct MeshForce {
     pub stiffness: f64,
     /// Stiffness-weighted composite error e(u) (m).
     pub error: f64,
-    /// Contact: 1 drive flank, 0 separated, -1 back flank (sign of the spring part).
-    pub contact: i8,
 }
 
 /// What the right-hand side's branch depends on: which stretch of the mesh
@@ -45,9 +42,9 @@ pub struct Branch {
 
 impl Branch {
     /// The mesh's contact on this branch: 1 drive flank, 0 separated, -1 back
-    /// flank (the sign of the spring part, [`MeshForce::contact`]), and 2 for
-    /// tooth pairs pressing on both flanks at once (errors beyond the
-    /// backlash), which the force's sign cannot tell apart.
+    /// flank, and 2 for tooth pairs pressing on both flanks at once (errors
+    /// beyond the backlash), when the net force's sign may change without any
+    /// contact changing.
     pub fn contact(&self) -> i8 {
         const DRIVE: u8 = 0b0101_0101;
         let drive = self.contacts & DRIVE != 0;
@@ -60,6 +57,10 @@ impl Branch {
         }
     }
 }
+
+/// Per-slot stiffness (N/m) and composite error (m) at one mesh position,
+/// slot 0 first, and the number of slots on the path of contact.
+type SlotValues = ([f64; MAX_SLOTS], [f64; MAX_SLOTS], usize);
 
 /// The spring part of the force law at one point.
 struct Spring {
@@ -86,9 +87,10 @@ pub struct MeshModel {
     /// Cycle-mean stiffness (N/m).
     #[serde(rename = "mean_stiffness_n_per_m")]
     pub mean_stiffness: f64,
-    /// Pinion + wheel profile error as a function of the LOA position.
+    /// Pinion + wheel profile error as a function of the LOA position,
+    /// tabulated on the stiffness table's grid.
     #[serde(skip)]
-    profile: Table,
+    profile: Companion,
     /// Index error by pinion tooth (m).
     #[serde(skip)]
     index_pinion: Vec<f64>,
@@ -127,23 +129,19 @@ impl MeshModel {
         let errors = geometry.pair_errors(index);
         let loa = pair.loa_length;
         let (pe_p, pe_w) = (pinion_shown.profile, wheel_shown.profile);
-        let profile = Table::new(
-            |s| {
-                let p = if pe_p {
-                    errors.pinion.profile_at(s)
-                } else {
-                    0.0
-                };
-                let w = if pe_w {
-                    errors.wheel.profile_at(loa - s)
-                } else {
-                    0.0
-                };
-                p + w
-            },
-            pair.contact_start,
-            pair.contact_end,
-        );
+        let profile = stiffness.companion(|s| {
+            let p = if pe_p {
+                errors.pinion.profile_at(s)
+            } else {
+                0.0
+            };
+            let w = if pe_w {
+                errors.wheel.profile_at(loa - s)
+            } else {
+                0.0
+            };
+            p + w
+        });
         let index_table = |enabled: bool, table: &[f64]| {
             if enabled {
                 table.to_vec()
@@ -184,15 +182,17 @@ impl MeshModel {
     }
 
     /// Per-slot stiffness and composite error at `pos`, and the slot count.
+    /// The stiffness and the profile error come from one lookup on one grid
+    /// (see `MeshStiffness::at_with`).
     #[inline]
-    fn slots(&self, pos: MeshPosition) -> ([f64; MAX_SLOTS], [f64; MAX_SLOTS], usize) {
-        let value = self.stiffness.at(pos.fraction);
-        let slots = self.map.slots(pos);
+    fn slots(&self, pos: MeshPosition) -> SlotValues {
+        let (value, profile) = self.stiffness.at_with(pos.fraction, &self.profile);
+        let teeth = self.map.teeth(pos);
         let mut errors = [0.0; MAX_SLOTS];
-        for (k, slot) in slots.iter().enumerate() {
-            errors[k] = self.profile.at(slot.position)
-                + self.index_pinion[slot.pinion_tooth as usize]
-                + self.index_wheel[slot.wheel_tooth as usize];
+        for k in 0..value.count {
+            let (pinion, wheel) = teeth[k];
+            errors[k] =
+                profile[k] + self.index_pinion[pinion as usize] + self.index_wheel[wheel as usize];
         }
         (value.slots, errors, value.count)
     }
@@ -209,10 +209,10 @@ impl MeshModel {
         }
     }
 
-    /// The spring part of the force law at `pos` for approach `delta`.
+    /// The spring part of the force law on the slots `(k, e, n)` (of
+    /// [`MeshModel::slots`]) for approach `delta`.
     #[inline]
-    fn spring(&self, pos: MeshPosition, delta: f64) -> Spring {
-        let (k, e, n) = self.slots(pos);
+    fn spring(&self, (k, e, n): SlotValues, delta: f64) -> Spring {
         let total: f64 = k[..n].iter().sum();
         let error = if total > 0.0 {
             k[..n].iter().zip(&e[..n]).map(|(k, e)| k * e).sum::<f64>() / total
@@ -253,13 +253,12 @@ impl MeshModel {
     /// The mesh force at `pos` for approach `delta` (m) and its rate (m/s).
     #[inline]
     pub fn force(&self, pos: MeshPosition, delta: f64, delta_rate: f64) -> MeshForce {
-        let spring = self.spring(pos, delta);
+        let spring = self.spring(self.slots(pos), delta);
         let damping = self.damping(spring.stiffness) * delta_rate;
         MeshForce {
             force: combine(spring.force, damping),
             stiffness: spring.total,
             error: spring.error,
-            contact: sign(spring.force),
         }
     }
 
@@ -272,7 +271,7 @@ impl MeshModel {
             force: spring,
             stiffness,
             ..
-        } = self.spring(pos, delta);
+        } = self.spring(self.slots(pos), delta);
         let c = self.damping(stiffness);
         let damping = c * delta_rate;
         // The branches of `combine`: sum, damping capped at the spring part, or
@@ -307,7 +306,7 @@ impl MeshModel {
                 }
             }
             ContactModel::Weighted => {
-                let spring = self.spring(pos, delta);
+                let spring = self.spring((k, e, n), delta);
                 contacts = flank(spring.total, spring.force);
             }
         }
@@ -382,17 +381,6 @@ fn combine(spring: f64, damping: f64) -> f64 {
         (spring + damping.max(spring)).min(0.0)
     } else {
         0.0
-    }
-}
-
-#[inline]
-fn sign(x: f64) -> i8 {
-    if x > 0.0 {
-        1
-    } else if x < 0.0 {
-        -1
-    } else {
-        0
     }
 }
 
