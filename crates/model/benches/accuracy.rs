@@ -88,7 +88,7 @@ const FINE_TOLERANCE: f64 = 0.1;
 /// The LTE spectrum lines compared.
 const LINES: [&str; 4] = ["f_in", "2f_mid", "f_mesh2", "f_mesh1"];
 /// Contact states, in the order of [`contact_fractions`].
-const STATES: [&str; 3] = ["drive flank", "separated", "back flank"];
+const STATES: [&str; 4] = ["drive flank", "separated", "back flank", "both flanks"];
 
 /// A benchmark case: a preset and `--set`-style edits; the error seed is
 /// applied after them.
@@ -438,10 +438,20 @@ fn compared(runs: &[SeedRuns], quantity: impl Fn(&Run) -> f64) -> Compared {
 }
 
 /// Fractions of the analysis window each pair spent in each of [`STATES`].
-fn contact_fractions(m: &Metrics) -> [[f64; 3]; 2] {
+fn contact_fractions(m: &Metrics) -> [[f64; 4]; 2] {
     [
-        [m.pair1_drive_flank, m.pair1_separated, m.pair1_back_flank],
-        [m.pair2_drive_flank, m.pair2_separated, m.pair2_back_flank],
+        [
+            m.pair1_drive_flank,
+            m.pair1_separated,
+            m.pair1_back_flank,
+            m.pair1_both_flanks,
+        ],
+        [
+            m.pair2_drive_flank,
+            m.pair2_separated,
+            m.pair2_back_flank,
+            m.pair2_both_flanks,
+        ],
     ]
 }
 
@@ -562,8 +572,8 @@ struct CaseReport {
     /// The mean per-seed p-p difference in its standard errors.
     pp_paired_standard_errors: f64,
     /// Per pair, per state of [`STATES`]: ensemble mean fractions.
-    contact_reference: [[f64; 3]; 2],
-    contact_fast: [[f64; 3]; 2],
+    contact_reference: [[f64; 4]; 2],
+    contact_fast: [[f64; 4]; 2],
     /// Largest |fast - reference| over pairs and states, percentage points.
     contact_max_difference_points: f64,
     /// Where it is: pair (1, 2) and state.
@@ -577,8 +587,53 @@ struct CaseReport {
     cpu: Cost,
     /// The per-seed LTE p-p and RMS (rad) of the reference and the fast run.
     per_seed: Vec<PerSeed>,
+    /// The reference against itself at tolerance scale 0.1, on the pointwise
+    /// seeds: how closely two equally valid runs agree, the floor under any
+    /// comparison of one run with another.
+    floor: Option<Floor>,
     checks: Vec<Check>,
     verdict: String,
+}
+
+/// The reference's own spread between tolerance scales 1 and 0.1.
+#[derive(Debug, Clone, Copy, Serialize)]
+struct Floor {
+    seeds: usize,
+    /// Per-seed |rms(1) / rms(0.1) - 1|: mean and largest.
+    rms_mean_abs: f64,
+    rms_max_abs: f64,
+    /// Per pair, the integrator-counted contact changes summed over the
+    /// seeds: count(1) / count(0.1) - 1.
+    changes_relative: [f64; 2],
+}
+
+/// The [`Floor`] of the seeds that ran the reference at both tolerances.
+fn floor(runs: &[SeedRuns]) -> Option<Floor> {
+    let pairs: Vec<(&Run, &Run)> = runs
+        .iter()
+        .filter_map(|r| r.fine.as_ref().map(|f| (&r.reference, f)))
+        .collect();
+    if pairs.is_empty() {
+        return None;
+    }
+    let rms: Vec<f64> = pairs
+        .iter()
+        .map(|(r, f)| relative(r.metrics.lte_rms_rad, f.metrics.lte_rms_rad).abs())
+        .collect();
+    let changes = [0, 1].map(|pair| {
+        let (mut coarse, mut fine) = (0.0, 0.0);
+        for (r, f) in &pairs {
+            coarse += r.stats.contact_changes[pair] as f64;
+            fine += f.stats.contact_changes[pair] as f64;
+        }
+        relative(coarse, fine)
+    });
+    Some(Floor {
+        seeds: pairs.len(),
+        rms_mean_abs: rms.iter().mean(),
+        rms_max_abs: largest_abs(rms.iter().copied()),
+        changes_relative: changes,
+    })
 }
 
 #[derive(Debug, Clone, Copy, Serialize)]
@@ -615,7 +670,7 @@ fn report(case: &'static Case, runs: &[SeedRuns]) -> CaseReport {
     let pp_relative = relative(pp_fast_rad.mean, pp_reference_rad.mean);
 
     let fractions = |pick: fn(&SeedRuns) -> &Run| {
-        let mut mean = [[0.0; 3]; 2];
+        let mut mean = [[0.0; 4]; 2];
         for r in runs {
             let f = contact_fractions(&pick(r).metrics);
             for (m, f) in mean.iter_mut().flatten().zip(f.iter().flatten()) {
@@ -748,6 +803,7 @@ fn report(case: &'static Case, runs: &[SeedRuns]) -> CaseReport {
         spectrum,
         pointwise,
         cpu,
+        floor: floor(runs),
         per_seed: runs
             .iter()
             .map(|r| PerSeed {
@@ -809,8 +865,9 @@ fn summary_table(outcomes: &[Outcome]) -> String {
         "| case | RMS \\|Δ\\| mean / max | mean p-p ref ± se (µrad) | mean p-p fast ± se (µrad) \
          | p-p Δ | p-p Δ / se | contact Δ max | contact changes/s ref / fast (pair 1, 2) \
          | changes Δ (pair 1, 2) | spectrum Δ max | t_part (s) | pointwise Δ before t_part \
-         / whole run (of p-p) | CPU s/run fast / ref (ratio) | verdict |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+         / whole run (of p-p) | reference vs itself x0.1: RMS \\|Δ\\| mean / max, changes Δ \
+         | CPU s/run fast / ref (ratio) | verdict |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for outcome in outcomes {
         let r = match outcome {
@@ -852,6 +909,15 @@ fn summary_table(outcomes: &[Outcome]) -> String {
                 ),
             )
         };
+        let floor = r.floor.map_or("-".to_string(), |f| {
+            format!(
+                "{:.2} / {:.2} %, {}, {}",
+                100.0 * f.rms_mean_abs,
+                100.0 * f.rms_max_abs,
+                percent(f.changes_relative[0]),
+                percent(f.changes_relative[1])
+            )
+        });
         let verdict = if r.checks.iter().all(|c| c.pass) {
             "PASS".to_string()
         } else {
@@ -864,7 +930,7 @@ fn summary_table(outcomes: &[Outcome]) -> String {
             format!("FAIL ({})", failed.join(", "))
         };
         s += &format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {:.0}, {:.0} / {:.0}, {:.0} | {} | {} | {} | {} | {:.3} / {:.2} (1/{:.0}) | {} |\n",
+            "| {} | {} | {} | {} | {} | {} | {} | {:.0}, {:.0} / {:.0}, {:.0} | {} | {} | {} | {} | {} | {:.3} / {:.2} (1/{:.0}) | {} |\n",
             r.case,
             judged(
                 r,
@@ -903,6 +969,7 @@ fn summary_table(outcomes: &[Outcome]) -> String {
             judged(r, "spectrum", worst_line),
             t_part,
             judged(r, "pointwise, whole run", pointwise),
+            floor,
             r.cpu.fast_s,
             r.cpu.reference_s,
             1.0 / r.cpu.fast_over_reference,
@@ -927,6 +994,18 @@ fn details(r: &CaseReport) -> String {
         },
         r.verdict
     );
+    if let Some(f) = r.floor {
+        s += &format!(
+            "The reference against itself (tolerance scale 1 against 0.1, {} seeds): \
+             per-seed RMS |Δ| {:.2} % mean, {:.2} % largest; contact changes {} (pair 1), \
+             {} (pair 2). No integrator can be held closer to the reference than this.\n\n",
+            f.seeds,
+            100.0 * f.rms_mean_abs,
+            100.0 * f.rms_max_abs,
+            percent(f.changes_relative[0]),
+            percent(f.changes_relative[1])
+        );
+    }
     s += "| pair | state | reference | fast | Δ (pp) |\n|---|---|---|---|---|\n";
     for pair in 0..2 {
         for (state, name) in STATES.iter().enumerate() {
