@@ -308,8 +308,10 @@ pub struct Ros2<
     /// W = I - gamma h J factorised for the current step, and the previous one
     /// kept for reuse: the step alternates between a few lengths (coarse, fine,
     /// and the odd one at an event or output time).
-    current: Factorization<P, V, D>,
-    spare: Factorization<P, V, D>,
+    /// Both live in place and `current` says which is the current one:
+    /// switching between them copies nothing.
+    factorizations: [Factorization<P, V, D>; 2],
+    current: usize,
     track: Track<B>,
     /// Fine steps until this time (s).
     fine_until: f64,
@@ -345,8 +347,15 @@ where
             ));
         }
         super::finite("jacobian", &self.jacobian)?;
-        self.current.check()?;
-        self.spare.check()?;
+        if self.current > 1 {
+            return Err(format!(
+                "factorisation index {} is not 0 or 1",
+                self.current
+            ));
+        }
+        for f in &self.factorizations {
+            f.check()?;
+        }
         let mut fresh = [0.0; N];
         system.derivative(&self.y, &self.inputs, &mut fresh);
         super::same_derivative(&self.f, &fresh)
@@ -370,8 +379,8 @@ where
             jacobian: vec![0.0; N * N],
             jacobian_age: u32::MAX,
             jacobian_branch: track.branch,
-            current: Factorization::EMPTY,
-            spare: Factorization::EMPTY,
+            factorizations: [Factorization::EMPTY; 2],
+            current: 0,
             track,
             fine_until: t,
         }
@@ -394,15 +403,16 @@ where
             self.jacobian_age = 0;
             self.jacobian_branch = self.track.branch;
             self.track.stats.jacobians += 1;
-            self.current = Factorization::new::<N, S>(&self.jacobian, h, self.t)?;
-            self.spare = Factorization::EMPTY;
+            self.factorizations[self.current] =
+                Factorization::new::<N, S>(&self.jacobian, h, self.t)?;
+            self.factorizations[1 - self.current].h = None;
             self.track.stats.factorizations += 1;
-        } else if Some(h) != self.current.h {
-            if Some(h) == self.spare.h {
-                std::mem::swap(&mut self.current, &mut self.spare);
-            } else {
-                let fresh = Factorization::new::<N, S>(&self.jacobian, h, self.t)?;
-                self.spare = std::mem::replace(&mut self.current, fresh);
+        } else if Some(h) != self.factorizations[self.current].h {
+            // The other one becomes current, refactorised unless it is for `h`.
+            self.current = 1 - self.current;
+            if Some(h) != self.factorizations[self.current].h {
+                self.factorizations[self.current] =
+                    Factorization::new::<N, S>(&self.jacobian, h, self.t)?;
                 self.track.stats.factorizations += 1;
             }
         }
@@ -417,7 +427,8 @@ where
     ) -> Result<Trial<N>, IntegrationError> {
         self.prepare(system, h)?;
         let mut k1 = self.f;
-        self.current.solve::<N, S>(&mut k1);
+        let w = &self.factorizations[self.current];
+        w.solve::<N, S>(&mut k1);
         let mut stage = [0.0; N];
         for i in 0..N {
             stage[i] = self.y[i] + h * k1[i];
@@ -427,7 +438,7 @@ where
         for i in 0..N {
             k2[i] -= 2.0 * k1[i];
         }
-        self.current.solve::<N, S>(&mut k2);
+        w.solve::<N, S>(&mut k2);
         let mut y = [0.0; N];
         for i in 0..N {
             y[i] = self.y[i] + h * (1.5 * k1[i] + 0.5 * k2[i]);
