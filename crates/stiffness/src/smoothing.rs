@@ -35,11 +35,12 @@ impl Smoothing {
         let (entered, left) = (s - self.start, self.end - s);
         // Off the ramps (and for a zero ramp) the weight is 1 without the two
         // divisions: a quotient x / ramp is at least 1 exactly when x >= ramp,
-        // so this is the value the smoothstep below gives there, bit for bit.
-        if entered >= self.ramp && left >= self.ramp {
+        // so this is the value the capped smoothstep gives there, bit for bit
+        // (a NaN position comes here too and gets the 1 the cap gave it).
+        if !(entered < self.ramp || left < self.ramp) {
             return 1.0;
         }
-        // Here one quotient is below 1, so their minimum is too.
+        // On a ramp one quotient is below 1, so their minimum is too.
         let a = (entered / self.ramp).min(left / self.ramp);
         a * a * (3.0 - 2.0 * a)
     }
@@ -92,7 +93,8 @@ mod tests {
                 .map(|ulps| f64::from_bits((e.to_bits() as i64 + ulps as i64) as u64))
         });
         let spread = (0..=4000).map(|i| 1.0 + 2.0 * f64::from(i) / 4000.0);
-        for s in near_ends.chain(spread).filter(|s| (1.0..=3.0).contains(s)) {
+        let inside = near_ends.chain(spread).filter(|s| (1.0..=3.0).contains(s));
+        for s in inside.chain([f64::NAN]) {
             assert_eq!(w.weight(s).to_bits(), direct(s).to_bits(), "at {s}");
         }
     }
