@@ -71,8 +71,9 @@ pub struct MeshModel {
     /// Cycle-mean stiffness (N/m).
     #[serde(rename = "mean_stiffness_n_per_m")]
     pub mean_stiffness: f64,
-    /// Pinion + wheel profile error as a function of the LOA position,
-    /// tabulated on the stiffness table's grid.
+    /// Pinion + wheel profile error as a function of the LOA position, a
+    /// companion of the stiffness table (read with its stencils where the two
+    /// grids coincide).
     #[serde(skip)]
     profile: Companion,
     /// Index error by pinion tooth (m).
@@ -166,8 +167,8 @@ impl MeshModel {
     }
 
     /// Per-slot stiffness and composite error at `pos`, and the slot count.
-    /// The stiffness and the profile error come from one lookup on one grid
-    /// (see `MeshStiffness::at_with`).
+    /// The stiffness and the profile error come from one lookup (see
+    /// `MeshStiffness::at_with`).
     #[inline]
     fn slots(&self, pos: MeshPosition) -> SlotValues {
         let (value, profile) = self.stiffness.at_with(pos.fraction, &self.profile);

@@ -225,14 +225,13 @@ impl MeshStiffness {
         self.sum_slots(fraction, |_, s| self.slot(s))
     }
 
-    /// `f` tabulated over the path of contact as a [`Companion`] of this
-    /// stiffness: on the single-pair table's grid when `f` meets the table
-    /// tolerance there (else on the first finer grid that does).
+    /// `f` tabulated over the path of contact (refined on its own, as
+    /// [`Table::new`] does) as a [`Companion`] of this stiffness. Where it
+    /// lands on the single-pair table's grid (the presets' profile errors do,
+    /// at 256 intervals), [`MeshStiffness::at_with`] reads both with one
+    /// stencil; the values are those of separate lookups either way.
     pub fn companion(&self, f: impl Fn(f64) -> f64) -> Companion {
-        let table = match &self.single {
-            SinglePair::Table(t) => Table::on_grid_or_finer(f, t.grid()),
-            SinglePair::Uniform(_) => Table::new(f, self.contact_start, self.contact_end),
-        };
+        let table = Table::new(f, self.contact_start, self.contact_end);
         let shared = matches!(&self.single, SinglePair::Table(t) if t.grid() == table.grid());
         Companion { table, shared }
     }

@@ -73,18 +73,7 @@ impl Table {
     /// Tabulates `f` on `[start, end]` (end > start), doubling the grid until
     /// the check passes.
     pub fn new(f: impl Fn(f64) -> f64, start: f64, end: f64) -> Self {
-        Self::refined_from(f, start, end, INTERVALS.0)
-    }
-
-    /// Tabulates `f` on `grid` (another table's) if the check passes there,
-    /// else on the first finer grid that passes: a companion of that table
-    /// shares its stencils whenever `f` is no harder to tabulate.
-    pub fn on_grid_or_finer(f: impl Fn(f64) -> f64, grid: &Grid) -> Self {
-        Self::refined_from(f, grid.start, grid.end, grid.intervals)
-    }
-
-    fn refined_from(f: impl Fn(f64) -> f64, start: f64, end: f64, intervals: usize) -> Self {
-        let mut n = intervals;
+        let mut n = INTERVALS.0;
         loop {
             let step = (end - start) / n as f64;
             let values: Vec<f64> = (0..=n).map(|i| f(start + i as f64 * step)).collect();
@@ -155,25 +144,18 @@ mod tests {
     }
 
     #[test]
-    fn a_companion_shares_the_grid_and_its_stencils_unless_it_needs_a_finer_one() {
-        let base = Table::new(|s: f64| 1.0 + 0.5 * (7.0 * s).sin(), 0.0, 1.0);
-        let easy = Table::on_grid_or_finer(|s: f64| (5.0 * s).cos(), base.grid());
-        assert_eq!(easy.grid(), base.grid());
-        // The same bits as a table of the same function refined on its own
-        // from the same grid size.
-        assert_eq!(
-            easy.values,
-            Table::new(|s: f64| (5.0 * s).cos(), 0.0, 1.0).values
-        );
+    fn tables_on_one_grid_read_each_others_stencils_to_the_bit() {
+        let f = |s: f64| 1.0 + 0.5 * (7.0 * s).sin();
+        let g = |s: f64| 2.0 - 0.3 * (6.0 * s).cos();
+        let (a, b) = (Table::new(f, 0.0, 1.0), Table::new(g, 0.0, 1.0));
+        assert_eq!(a.grid(), b.grid());
+        assert_ne!(a.grid(), Table::new(f, 0.0, 2.0).grid());
         for i in 0..=1000 {
             let s = -0.01 + 1.02 * f64::from(i) / 1000.0;
-            let stencil = base.grid().stencil(s);
-            assert_eq!(easy.read(&stencil).to_bits(), easy.at(s).to_bits());
-            assert_eq!(base.read(&stencil).to_bits(), base.at(s).to_bits());
+            let stencil = a.grid().stencil(s);
+            assert_eq!(b.read(&stencil).to_bits(), b.at(s).to_bits());
+            assert_eq!(a.read(&stencil).to_bits(), a.at(s).to_bits());
         }
-        let hard = Table::on_grid_or_finer(|s: f64| (300.0 * s).sin(), base.grid());
-        assert!(hard.intervals() > base.intervals());
-        assert!(hard.max_relative_error <= TABLE_TOLERANCE);
     }
 
     #[test]

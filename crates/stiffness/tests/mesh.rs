@@ -134,22 +134,26 @@ fn mesh_cycle_mean_matches_a_brute_force_average() {
 #[test]
 fn one_lookup_with_a_companion_gives_the_bits_of_two_separate_lookups() {
     let p = paper_pair(0);
-    let profile = |s: f64| 2e-6 * (4000.0 * s).sin() + 1e-3 * s;
-    // Hard to tabulate: needs a finer grid than the stiffness table's.
-    let wiggly = |s: f64| 1e-6 * (2e6 * s).sin();
     let meshes = [
         MeshStiffness::pem(&p, &pem(&p), 0.01).unwrap(),
         MeshStiffness::iso6336(&p, 4e7, 0.01).unwrap(),
         MeshStiffness::constant(&p, 7e7, 0.01).unwrap(),
     ];
+    let pem_table = &meshes[0];
+    // As hard to tabulate as the PEM stiffness (a scaled copy of it): lands
+    // on its grid, so the shared-stencil path is taken.
+    let alike = |s: f64| 1e-13 * pem_table.single_pair(s);
+    // Easier (a coarser grid) and harder (a finer one).
+    let linear = |s: f64| 1e-3 * s;
+    let wiggly = |s: f64| 1e-6 * (2e6 * s).sin();
+    let intervals = pem_table.table_resolution().unwrap().0;
+    let companion = pem_table.companion(alike);
+    assert_eq!(companion.table().intervals(), intervals);
+    assert!(pem_table.companion(linear).table().intervals() < intervals);
+    assert!(pem_table.companion(wiggly).table().intervals() > intervals);
     for mesh in &meshes {
-        for (f, easy) in [(&profile as &dyn Fn(f64) -> f64, true), (&wiggly, false)] {
+        for f in [&alike as &dyn Fn(f64) -> f64, &linear, &wiggly] {
             let companion = mesh.companion(f);
-            if let Some((n, _)) = mesh.table_resolution() {
-                // An easy companion lands on the stiffness table's grid, a
-                // hard one on a finer grid.
-                assert_eq!(companion.table().intervals() == n, easy);
-            }
             for fraction in positions(2000) {
                 let (value, values) = mesh.at_with(fraction, &companion);
                 assert_eq!(value, mesh.at(fraction));
