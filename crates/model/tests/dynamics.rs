@@ -247,10 +247,16 @@ fn an_altered_saved_state_is_refused() {
             "{name}"
         );
         if name == "fast" {
+            let current = saved["integrator"][name]["current"].as_u64().unwrap() as usize;
             let mut pivot = saved.clone();
-            pivot["integrator"][name]["current"]["pivot"][0] = serde_json::json!(99);
+            pivot["integrator"][name]["factorizations"][current]["pivot"][0] =
+                serde_json::json!(99);
             let e = restore(&pivot).unwrap_err();
             assert!(e.contains("pivot"), "{e}");
+            let mut index = saved.clone();
+            index["integrator"][name]["current"] = serde_json::json!(2);
+            let e = restore(&index).unwrap_err();
+            assert!(e.contains("factorisation index 2"), "{e}");
             let mut short = saved.clone();
             short["integrator"][name]["jacobian"] = serde_json::json!([0.0]);
             let e = restore(&short).unwrap_err();
