@@ -391,12 +391,14 @@ pub fn mesh_figure(samples: &[Sample], metrics: &Metrics) -> Figure {
         .clone()
         .width(5)
         .colored(pale(contact[0].color, 0.6));
+    // Tooth pairs on both flanks at once are state 2 (`Branch::contact`).
     let mut contact_panel = time("time t (s)", "contact state", contact, false);
-    contact_panel.y_range = Some(-1.4..1.4);
+    contact_panel.y_range = Some(-1.4..2.4);
     contact_panel.y_ticks = vec![
         (-1.0, "back -1".into()),
         (0.0, "open 0".into()),
         (1.0, "drive 1".into()),
+        (2.0, "both 2".into()),
     ];
     Figure {
         title: "Mesh force, mesh stiffness and contact state of both pairs".into(),
