@@ -1,6 +1,9 @@
 //! Dense LU factorisation with partial pivoting for the implicit integrator's
 //! small fixed-size systems (faer's general machinery would cost more in setup
 //! than these factorisations themselves, and this allocates nothing).
+//!
+//! Public for the benchmark against faer (`cargo bench -p spurdyn-model
+//! --bench lu`) and the tests; the integrators are its only users.
 
 /// Factorises `a` (row-major, `a[r][c]`) in place: L below the diagonal with a
 /// unit diagonal, U on and above it; `pivot[k]` is the row swapped into row k.

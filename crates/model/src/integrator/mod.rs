@@ -15,7 +15,8 @@
 //! problems with known answers.
 
 pub mod dopri5;
-mod lu;
+// Public for the LU benchmark (`benches/lu.rs`) and the tests, not as an API.
+pub mod lu;
 pub mod rosenbrock;
 #[cfg(test)]
 mod tests;
