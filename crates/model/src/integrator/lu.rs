@@ -1,9 +1,24 @@
 //! Dense LU factorisation with partial pivoting for the implicit integrator's
-//! small fixed-size systems (faer's general machinery would cost more in setup
-//! than these factorisations themselves, and this allocates nothing).
+//! small fixed-size systems: const-generic arrays, allocation-free.
 //!
-//! Public for the benchmark against faer (`cargo bench -p spurdyn-model
-//! --bench lu`) and the tests; the integrators are its only users.
+//! Why not faer (already a dependency, for the modal analysis): measured with
+//! `cargo bench -p spurdyn-model --bench lu` (BENCHMARKS.md, "Dense LU:
+//! hand-written against faer"), faer 0.24 is slower at these sizes even at its
+//! best (low-level `lu_in_place` / `solve_in_place`, sequential, preallocated
+//! workspace, no allocation): at N = 10, the integrator's reduced rate matrix,
+//! 1.4x per factorisation (against [`factor`] plus [`to_columns`]) and
+//! 2.7-4x per solve (about 330 against 85-120 ns); at N = 21, the unreduced
+//! block, 1.3-1.4x and 2.3x. faer's `Mat::partial_piv_lu` and its
+//! `solve_in_place` allocate and cost 3x and 5x. Per 10 s run (20-40 thousand
+//! factorisations, about 360 thousand solves) faer would add 80-100 ms, about
+//! 20 % of the fast integrator's CPU. The likely reason: faer's routines take
+//! any size, stride and layout and choose their kernels at run time, which at
+//! 10 x 10 costs more than the arithmetic; these loops have their bounds fixed
+//! at compile time and vectorise as they stand. The factorisation also stays a
+//! plain `Copy` array the integrator's serialised state holds as is.
+//!
+//! Public for the benchmark against faer and the tests; the integrators are
+//! its only users.
 
 /// Factorises `a` (row-major, `a[r][c]`) in place: L below the diagonal with a
 /// unit diagonal, U on and above it; `pivot[k]` is the row swapped into row k.
