@@ -15,7 +15,8 @@
 //! problems with known answers.
 
 pub mod dopri5;
-mod lu;
+// Public for the LU benchmark (`benches/lu.rs`) and the tests, not as an API.
+pub mod lu;
 pub mod rosenbrock;
 #[cfg(test)]
 mod tests;
@@ -245,7 +246,7 @@ pub enum IntegrationError {
         /// Step (s).
         h: f64,
     },
-    /// More steps than [`Budget`] allows for the span asked for.
+    /// More steps than the work budget allows for the span asked for.
     #[error(
         "work budget exhausted at t = {t} s: {steps} steps for this span (at most {per_second:e} per simulated second); a contact chattering without end, or inputs far outside the drive's range?"
     )]

@@ -36,7 +36,7 @@ use crate::system::{Inputs, Matrix};
 /// A system whose Jacobian is known and whose states split into positions,
 /// whose derivatives are linear in the rates alone (`dx/dt = S v`), and rates:
 /// ROS2 then eliminates the positions from its linear systems
-/// ([`Factorization`]). States coupled to nothing but their own partner come
+/// (a Schur complement on the rates). States coupled to nothing but their own partner come
 /// in decoupled pairs, solved as 2 x 2 blocks. `P`, `V` and `D` count
 /// positions, rates and decoupled pairs; together they list every state once.
 pub trait SecondOrder<const N: usize, const P: usize, const V: usize, const D: usize>:
