@@ -181,14 +181,18 @@ impl Simulation {
             IntegratorKind::Reference { tolerance_scale } => Integrator::Reference(Box::new(
                 Dopri5::new(params.as_ref(), t, y, inputs, tolerance_scale),
             )),
-            IntegratorKind::Fast => Integrator::Fast(Box::new(Ros2::new(
-                params.as_ref(),
-                t,
-                y,
-                inputs,
-                Steps::DRIVE,
-            ))),
+            IntegratorKind::Fast => return Self::fast_from(params, t, y, inputs, Steps::DRIVE),
         };
+        Self {
+            params,
+            state: SimulationState { integrator, inputs },
+        }
+    }
+
+    /// [`Simulation::from_state`] by the fast integrator stepping by `steps`.
+    fn fast_from(params: Arc<DriveParams>, t: f64, y: State, inputs: Inputs, steps: Steps) -> Self {
+        let integrator =
+            Integrator::Fast(Box::new(Ros2::new(params.as_ref(), t, y, inputs, steps)));
         Self {
             params,
             state: SimulationState { integrator, inputs },
@@ -202,12 +206,7 @@ impl Simulation {
     pub fn fast_with_steps(params: Arc<DriveParams>, steps: Steps) -> Self {
         let inputs = Inputs::nominal(&params);
         let y = params.initial_state(0.0, inputs.omega_ref, inputs.load_torque);
-        let integrator =
-            Integrator::Fast(Box::new(Ros2::new(params.as_ref(), 0.0, y, inputs, steps)));
-        Self {
-            params,
-            state: SimulationState { integrator, inputs },
-        }
+        Self::fast_from(params, 0.0, y, inputs, steps)
     }
 
     /// A run continuing from a saved state; a state that does not hold

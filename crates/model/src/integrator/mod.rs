@@ -80,9 +80,6 @@ pub trait Dynamics<const N: usize> {
     fn absolute_tolerances(&self) -> [f64; N];
 }
 
-/// The branch type of a system.
-pub type BranchOf<S, const N: usize> = <<S as Dynamics<N>>::Switching as Switching<N>>::Branch;
-
 /// The drive's part of a longer state vector.
 #[inline]
 pub fn drive_part<const N: usize>(y: &[f64; N]) -> &State {
