@@ -153,7 +153,7 @@ fn mean_std(x: &[f64]) -> (f64, f64) {
 }
 
 /// The two-sided 95 % quantile of Student's t with `df` degrees of freedom.
-fn t95(df: usize) -> f64 {
+pub fn t95(df: usize) -> f64 {
     StudentsT::new(0.0, 1.0, df as f64).map_or(f64::NAN, |t| t.inverse_cdf(0.975))
 }
 
@@ -301,6 +301,7 @@ fn side(
         cases: cases.to_vec(),
         metric: "lte_pp_rad".into(),
         write: args.write,
+        study: None,
         shard: args.shard.as_deref().map(Shard::parse).transpose()?,
     })
 }
@@ -326,10 +327,7 @@ pub fn run(args: &CompareArgs) -> Result<String, String> {
     let cases: Vec<Case> = seeds
         .iter()
         .enumerate()
-        .map(|(k, s)| Case {
-            id: case_id(k, seeds.len()),
-            values: vec![s.to_string()],
-        })
+        .map(|(k, s)| Case::new(case_id(k, seeds.len()), vec![s.to_string()]))
         .collect();
     let execution = Execution {
         threads: args.threads,

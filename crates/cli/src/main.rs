@@ -22,6 +22,7 @@ mod progress;
 mod run;
 mod simulate;
 mod stiffness;
+mod study;
 mod sweep;
 mod tolerance;
 
@@ -63,7 +64,9 @@ enum Command {
     Montecarlo(montecarlo::MonteCarloArgs),
     /// Two scenarios over the same gear sets: paired differences with 95 % intervals.
     Compare(compare::CompareArgs),
-    /// Join the directories of a sharded sweep or Monte Carlo.
+    /// A whole study (`paper`: the reference paper's, claim by claim) over many gear sets.
+    Study(study::StudyArgs),
+    /// Join the directories of a sharded sweep, Monte Carlo or study.
     Merge(merge::MergeArgs),
     /// Print a fully commented scenario (every key, unit and default) to start from.
     Init(init::InitArgs),
@@ -113,6 +116,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => sweep::run(args),
         Command::Montecarlo(args) => montecarlo::run(args),
         Command::Compare(args) => compare::run(args),
+        Command::Study(args) => study::run(args),
         Command::Merge(args) => merge::run(args),
         Command::Init(args) => init::init(args),
         Command::Scenarios => init::scenarios(),

@@ -120,5 +120,6 @@ pub fn run(args: &MergeArgs) -> Result<String, String> {
     match whole.kind {
         Kind::Sweep => crate::sweep::finish(&whole, &rows, &args.out),
         Kind::Montecarlo => crate::montecarlo::finish(&whole, &rows, &args.out),
+        Kind::Study => crate::study::finish(&whole, &rows, &args.out),
     }
 }

@@ -99,9 +99,11 @@ pub fn run(args: &MonteCarloArgs) -> Result<String, String> {
             )
         })?;
     let cases = (0..args.samples)
-        .map(|k| Case {
-            id: case_id(k, args.samples),
-            values: vec![(args.seed0 + k as u64).to_string()],
+        .map(|k| {
+            Case::new(
+                case_id(k, args.samples),
+                vec![(args.seed0 + k as u64).to_string()],
+            )
         })
         .collect();
     let manifest = args.batch.manifest(

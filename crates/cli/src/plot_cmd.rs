@@ -555,6 +555,12 @@ fn figure(args: &PlotArgs, sources: &Sources) -> Result<(Figure, String), String
     Ok((figure, y_axis.label))
 }
 
+/// The figure `spurdyn plot` draws for `args`, not written.
+pub fn figure_of(args: &PlotArgs) -> Result<Figure, String> {
+    let sources = sources(args)?;
+    figure(args, &sources).map(|(f, _)| f)
+}
+
 /// Runs `spurdyn plot`.
 pub fn run(args: &PlotArgs) -> Result<String, String> {
     let sources = sources(args)?;
@@ -812,13 +818,11 @@ mod tests {
             cases: values
                 .iter()
                 .enumerate()
-                .map(|(i, v)| Case {
-                    id: case_id(i, values.len()),
-                    values: vec![v.to_string()],
-                })
+                .map(|(i, v)| Case::new(case_id(i, values.len()), vec![v.to_string()]))
                 .collect(),
             metric: "lte_pp_rad".into(),
             write: crate::run::Write::All,
+            study: None,
             shard: None,
         };
         let execution = crate::batch::Execution {

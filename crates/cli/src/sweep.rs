@@ -87,6 +87,7 @@ impl BatchArgs {
             cases,
             metric: metric.to_string(),
             write: self.write,
+            study: None,
             shard: self.shard.as_deref().map(Shard::parse).transpose()?,
         })
     }
@@ -234,10 +235,7 @@ pub fn run(args: &SweepArgs) -> Result<String, String> {
     let cases = grid
         .into_iter()
         .enumerate()
-        .map(|(i, values)| Case {
-            id: case_id(i, n),
-            values,
-        })
+        .map(|(i, values)| Case::new(case_id(i, n), values))
         .collect();
     let manifest = args
         .batch

@@ -18,6 +18,8 @@ pub enum Kind {
     Sweep,
     /// `spurdyn montecarlo`.
     Montecarlo,
+    /// `spurdyn study`: cases of different scenarios and integrators.
+    Study,
 }
 
 impl Kind {
@@ -26,6 +28,7 @@ impl Kind {
         match self {
             Kind::Sweep => "sweep.csv",
             Kind::Montecarlo => "montecarlo.csv",
+            Kind::Study => "study.csv",
         }
     }
 }
@@ -38,20 +41,74 @@ pub struct Case {
     pub id: String,
     /// One value per `Manifest::columns`, as scenario TOML values.
     pub values: Vec<String>,
+    /// What this case does differently from the manifest (a study's cases
+    /// each have their own scenario); `None` in sweeps and Monte Carlo.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub own: Option<Own>,
+}
+
+/// A case's own scenario, edits, integrator and files.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Own {
+    /// Its scenario (preset or file) in place of the manifest's.
+    pub scenario: String,
+    /// Its `--set`s, applied after the manifest's and before the columns.
+    pub sets: Vec<String>,
+    /// `fast`, `reference` or `static`, in place of the manifest's.
+    pub integrator: String,
+    /// Its files, in place of the manifest's.
+    pub write: Write,
 }
 
 impl Case {
-    /// The edits of this case: the batch's `--set`s, then `column=value`.
-    /// The manifest keeps them as the user wrote them (its values are the
-    /// rows' text too), so they are parsed here, like `--set`.
+    /// A case of the manifest's scenario and options.
+    pub fn new(id: String, values: Vec<String>) -> Self {
+        Self {
+            id,
+            values,
+            own: None,
+        }
+    }
+
+    /// The edits of this case: the batch's `--set`s, the case's own, then
+    /// `column=value`. The manifest keeps them as the user wrote them (its
+    /// values are the rows' text too), so they are parsed here, like `--set`.
     pub fn edits(&self, manifest: &Manifest) -> Result<Vec<Edit>, String> {
-        let own = manifest
+        let columns = manifest
             .columns
             .iter()
             .zip(&self.values)
             .map(|(k, v)| format!("{k}={v}"));
-        let sets: Vec<String> = manifest.sets.iter().cloned().chain(own).collect();
+        let own = self.own.iter().flat_map(|o| o.sets.iter().cloned());
+        let sets: Vec<String> = manifest
+            .sets
+            .iter()
+            .cloned()
+            .chain(own)
+            .chain(columns)
+            .collect();
         Edit::parse_all(&sets).map_err(|e| e.to_string())
+    }
+
+    /// The scenario this case starts from.
+    pub fn scenario<'a>(&'a self, manifest: &'a Manifest) -> &'a str {
+        self.own
+            .as_ref()
+            .map_or(&manifest.scenario, |o| o.scenario.as_str())
+    }
+
+    /// What this case computes.
+    pub fn mode(&self, manifest: &Manifest) -> Result<Mode, String> {
+        let integrator = self
+            .own
+            .as_ref()
+            .map_or(&manifest.integrator, |o| &o.integrator);
+        manifest.mode_of(integrator)
+    }
+
+    /// Which files this case writes.
+    pub fn write(&self, manifest: &Manifest) -> Write {
+        self.own.as_ref().map_or(manifest.write, |o| o.write)
     }
 }
 
@@ -104,6 +161,10 @@ pub struct Manifest {
     /// Which files each case writes.
     #[serde(default)]
     pub write: Write,
+    /// A study's definition (its TOML as run, `--quick` applied), from which
+    /// its report is made; `None` for other batches.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub study: Option<String>,
     /// The slice this directory holds (`None`: all of it).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shard: Option<Shard>,
@@ -127,10 +188,10 @@ impl Manifest {
         Ok((name.to_string(), dynamic.tolerance_scale))
     }
 
-    /// What each case computes.
-    pub fn mode(&self) -> Result<Mode, String> {
+    /// What a case of `integrator` (`fast`, `reference`, `static`) computes.
+    pub fn mode_of(&self, integrator: &str) -> Result<Mode, String> {
         use spurdyn_model::IntegratorKind;
-        match self.integrator.as_str() {
+        match integrator {
             "fast" => Ok(Mode::Dynamic(IntegratorKind::Fast)),
             "reference" => Ok(Mode::Dynamic(IntegratorKind::Reference {
                 tolerance_scale: self.tolerance_scale,
@@ -145,6 +206,7 @@ impl Manifest {
         match self.kind {
             Kind::Sweep => format!("--param {}", self.columns.join(" / --param2 ")),
             Kind::Montecarlo => "--samples/--seed0".to_string(),
+            Kind::Study => "the study file's cases".to_string(),
         }
     }
 
@@ -219,13 +281,11 @@ mod tests {
             tolerance_scale: 1.0,
             columns: vec!["error_seed".into()],
             cases: (0..10)
-                .map(|i| Case {
-                    id: case_id(i, 10),
-                    values: vec![i.to_string()],
-                })
+                .map(|i| Case::new(case_id(i, 10), vec![i.to_string()]))
                 .collect(),
             metric: "lte_pp_rad".into(),
             write: Write::All,
+            study: None,
             shard: None,
         };
         let mut seen = Vec::new();

@@ -21,7 +21,7 @@ use std::sync::{Mutex, OnceLock};
 use rayon::prelude::*;
 
 use crate::progress::Progress;
-use crate::run::{self, Mode};
+use crate::run;
 use manifest::{Case, Manifest};
 use rows::{Row, RowFile};
 
@@ -67,20 +67,22 @@ fn catch_ctrl_c() -> Result<(), String> {
 }
 
 /// Runs one case: its outputs under `dir/cases/<id>/` and its row.
-fn run_case(manifest: &Manifest, mode: Mode, case: &Case, dir: &Path) -> Row {
+fn run_case(manifest: &Manifest, case: &Case, dir: &Path) -> Row {
+    let scenario = case.scenario(manifest);
     let result = case
         .edits(manifest)
-        .and_then(|edits| run::resolve(&manifest.scenario, &edits, manifest.t_end))
+        .and_then(|edits| run::resolve(scenario, &edits, manifest.t_end))
         .and_then(|p| {
+            let mode = case.mode(manifest)?;
             let output = run::execute(&p, mode, &|_| {})?;
             run::write(
                 &dir.join("cases").join(&case.id),
-                &manifest.scenario,
+                scenario,
                 &p,
                 mode,
                 &output,
                 &crate::figures::FigureOptions::default(),
-                manifest.write,
+                case.write(manifest),
             )?;
             Ok(output.metrics)
         });
@@ -95,7 +97,8 @@ fn check_definition(manifest: &Manifest) -> Result<(), String> {
     let mut first_error = None;
     for case in &manifest.cases {
         let scenario = case.edits(manifest).and_then(|edits| {
-            spurdyn_scenario::Scenario::load(&manifest.scenario, &edits).map_err(|e| e.to_string())
+            spurdyn_scenario::Scenario::load(case.scenario(manifest), &edits)
+                .map_err(|e| e.to_string())
         });
         match scenario {
             Ok(_) => return Ok(()),
@@ -120,6 +123,10 @@ const BATCH_FILES: &[&str] = &[
     "sweep.png",
     "histogram.png",
     "statistics.json",
+    "study.csv",
+    "REPORT.md",
+    "report.json",
+    "figures",
 ];
 
 /// Makes `dir` (locked) this batch's: an empty directory or one of the same
@@ -195,7 +202,9 @@ pub fn command_line() -> String {
 /// Runs `manifest` (this shard of it) into `dir`; returns the rows of the
 /// shard's cases, sorted. The rows file is complete and sorted afterwards.
 pub fn run(manifest: &Manifest, dir: &Path, execution: Execution) -> Result<Vec<Row>, String> {
-    let mode = manifest.mode()?;
+    for case in &manifest.cases {
+        case.mode(manifest)?;
+    }
     check_definition(manifest)?;
     std::fs::create_dir_all(dir)
         .map_err(|e| format!("cannot create --out {}: {e}", dir.display()))?;
@@ -234,7 +243,7 @@ pub fn run(manifest: &Manifest, dir: &Path, execution: Execution) -> Result<Vec<
             {
                 return Err("stopped".to_string());
             }
-            let row = run_case(manifest, mode, case, dir);
+            let row = run_case(manifest, case, dir);
             file.lock()
                 .map_err(|_| "the rows file lock was poisoned".to_string())?
                 .append(&row)?;

@@ -385,13 +385,7 @@ mod tests {
             pair2_contact_changes_per_s: 20.0,
         };
         let json = serde_json::to_value(&m).unwrap();
-        let row = Row::new(
-            &Case {
-                id: "case-1".into(),
-                values: vec![],
-            },
-            Ok(m.clone()),
-        );
+        let row = Row::new(&Case::new("case-1".into(), vec![]), Ok(m.clone()));
         for (i, column) in METRICS.iter().enumerate() {
             let value = row.metric(&column.name).unwrap();
             let expected = match column.name.as_str() {

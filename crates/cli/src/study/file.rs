@@ -1,0 +1,533 @@
+//! The study file: what `spurdyn study` runs and how it judges the results.
+//!
+//! A study lists *units* (a scenario with edits, run over every seed: the
+//! `[[case]]` tables, and one unit per value of each `[[sweep]]`), the
+//! `[[variant]]`s that rerun some units under other conditions, the
+//! `[[figure]]`s and the `[[claim]]`s, each decided by its `[[claim.test]]`
+//! rules over paired seeds. `paper.toml` beside this file is the built-in
+//! study of the reference paper, in this format.
+
+use std::collections::BTreeSet;
+
+use serde::{Deserialize, Serialize};
+
+use crate::batch::rows::is_metric;
+
+/// A whole study file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudyFile {
+    /// One line naming the study.
+    pub title: String,
+    /// What it is for (Markdown, shown at the top of the report).
+    #[serde(default)]
+    pub description: String,
+    /// Gear sets: error_seed = seed0, seed0 + 1, ... (`--seeds` overrides).
+    pub seeds: usize,
+    /// The first error seed.
+    #[serde(default = "one")]
+    pub seed0: u64,
+    /// Simulated time of every run (s), `run.t_end_s` (a variant may change it).
+    pub t_end_s: f64,
+    /// What `--quick` changes.
+    pub quick: Quick,
+    /// Single units.
+    #[serde(default, rename = "case")]
+    pub cases: Vec<CaseSpec>,
+    /// One unit per value of a key.
+    #[serde(default, rename = "sweep")]
+    pub sweeps: Vec<SweepSpec>,
+    /// Other conditions for the units of some claims.
+    #[serde(default, rename = "variant")]
+    pub variants: Vec<VariantSpec>,
+    /// Figures.
+    #[serde(default, rename = "figure")]
+    pub figures: Vec<FigureSpec>,
+    /// Claims and the rules that decide them.
+    #[serde(default, rename = "claim")]
+    pub claims: Vec<ClaimSpec>,
+}
+
+fn one() -> u64 {
+    1
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn baseline() -> String {
+    "paper-baseline".into()
+}
+
+/// The quick version of a study: fewer seeds, shorter runs, only the units,
+/// sweep values and variants marked for it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Quick {
+    /// Gear sets.
+    pub seeds: usize,
+    /// Simulated time of every run (s).
+    pub t_end_s: f64,
+}
+
+/// A unit of its own.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseSpec {
+    /// Its id (letters, digits, `-`, `_`).
+    pub id: String,
+    /// Legend and table text.
+    pub label: String,
+    /// Preset or scenario file.
+    #[serde(default = "baseline")]
+    pub scenario: String,
+    /// `KEY=VALUE` edits, as `--set` takes them.
+    #[serde(default)]
+    pub set: Vec<String>,
+    /// The static TE instead of a time integration.
+    #[serde(default, rename = "static")]
+    pub static_te: bool,
+    /// Part of `--quick`.
+    #[serde(default = "yes")]
+    pub quick: bool,
+}
+
+/// One unit per value of `key`; unit ids are `ID[VALUE]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    /// Its id.
+    pub id: String,
+    /// What is swept, for titles.
+    pub label: String,
+    /// Preset or scenario file.
+    #[serde(default = "baseline")]
+    pub scenario: String,
+    /// Edits before the swept key's.
+    #[serde(default)]
+    pub set: Vec<String>,
+    /// The swept key.
+    pub key: String,
+    /// Its values (numbers: the figures plot against them).
+    pub values: Vec<f64>,
+    /// The values `--quick` runs (absent: all).
+    #[serde(default)]
+    pub quick_values: Option<Vec<f64>>,
+    /// The static TE instead of a time integration.
+    #[serde(default, rename = "static")]
+    pub static_te: bool,
+    /// Part of `--quick`.
+    #[serde(default = "yes")]
+    pub quick: bool,
+}
+
+/// Other conditions: the dynamic units of `claims` rerun with `set` added
+/// (ids `UNIT@VARIANT`) and the claims decided again.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VariantSpec {
+    /// Its id.
+    pub id: String,
+    /// What changes, for the report.
+    pub label: String,
+    /// What the sensitivity asks (groups variants in the report).
+    pub group: String,
+    /// The edits.
+    pub set: Vec<String>,
+    /// The claims it applies to (empty: every claim with a dynamic unit).
+    #[serde(default)]
+    pub claims: Vec<String>,
+    /// Part of `--quick`.
+    #[serde(default)]
+    pub quick: bool,
+}
+
+/// What a figure shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FigureKind {
+    /// Each gear's profile error over its active profile (first seed).
+    ProfileErrors,
+    /// Each gear's index error over a revolution (first seed).
+    IndexErrors,
+    /// The LTE of the units' first-seed runs against time.
+    Time,
+    /// Its amplitude spectrum over the analysis window.
+    Spectrum,
+    /// Both, time above spectrum.
+    TimeSpectrum,
+    /// A metric's mean and 95 % interval against a sweep's values.
+    Sweep,
+    /// A metric's mean and 95 % interval for each unit.
+    Units,
+}
+
+/// One figure, written as `figures/ID-NAME.png` with the CSV behind it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FigureSpec {
+    /// `fig04`, ...
+    pub id: String,
+    /// File name part.
+    pub name: String,
+    /// Title.
+    pub title: String,
+    /// What it shows.
+    pub kind: FigureKind,
+    /// The units it shows (time, spectrum, units).
+    #[serde(default)]
+    pub units: Vec<String>,
+    /// The sweeps it shows (sweep: one curve each).
+    #[serde(default)]
+    pub sweeps: Vec<String>,
+    /// The metric (sweep, units).
+    #[serde(default)]
+    pub metric: Option<String>,
+    /// Sweep values on a log axis (sweep).
+    #[serde(default)]
+    pub log_x: bool,
+}
+
+/// A claim of the paper and the tests that decide it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClaimSpec {
+    /// Its id.
+    pub id: String,
+    /// The paper's statement.
+    pub statement: String,
+    /// The figure that shows it.
+    pub figure: String,
+    /// The physical reason behind what spurdyn finds.
+    pub reason: String,
+    /// Every test must pass for `reproduced`.
+    #[serde(rename = "test")]
+    pub tests: Vec<TestSpec>,
+}
+
+/// How B is expected to compare with A.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Expect {
+    /// B's mean above A's: the 95 % interval of B - A above `margin_pct` of A.
+    Higher,
+    /// B's mean below A's: the interval below `-margin_pct`.
+    Lower,
+    /// Equivalent: the interval inside +-`margin_pct`.
+    Same,
+}
+
+/// A rule over the paired seeds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum TestSpec {
+    /// B - A over the seeds: reproduced when the interval is where `expect`
+    /// says, opposite when it is on the other side of zero.
+    Paired {
+        /// Unit A.
+        a: String,
+        /// Unit B.
+        b: String,
+        /// A's metric (and B's, unless `metric_b`).
+        metric: String,
+        /// B's metric, to compare two metrics of one unit.
+        #[serde(default)]
+        metric_b: Option<String>,
+        /// The expected direction.
+        expect: Expect,
+        /// Per cent of A's mean the interval must clear (or stay inside).
+        #[serde(default)]
+        margin_pct: f64,
+    },
+    /// B / A over the seeds (geometric mean of the ratios): reproduced when
+    /// its interval lies above `at_least`, opposite when below 1.
+    Ratio {
+        /// Unit A.
+        a: String,
+        /// Unit B.
+        b: String,
+        /// The metric.
+        metric: String,
+        /// The ratio claimed.
+        at_least: f64,
+    },
+    /// The sweep's value with the lowest mean metric: reproduced when it is
+    /// `at` and no other value's paired difference to it is significant the
+    /// other way.
+    Argmin {
+        /// The sweep.
+        sweep: String,
+        /// The metric.
+        metric: String,
+        /// The value claimed best.
+        at: f64,
+    },
+    /// Of `metrics`, the one B lowers most relative to A is `expected`.
+    LargestReduction {
+        /// Unit A.
+        a: String,
+        /// Unit B.
+        b: String,
+        /// The candidates.
+        metrics: Vec<String>,
+        /// The one claimed to fall most.
+        expected: String,
+    },
+}
+
+/// The id of a sweep's unit at `value`.
+pub fn sweep_unit(sweep: &str, value: f64) -> String {
+    format!("{sweep}[{value}]")
+}
+
+impl StudyFile {
+    /// Parses and checks a study file; errors name the table and key.
+    pub fn parse(text: &str, origin: &str) -> Result<Self, String> {
+        let study: Self = toml::from_str(text).map_err(|e| format!("{origin}: {e}"))?;
+        study.check().map_err(|e| format!("{origin}: {e}"))?;
+        study
+            .quick()
+            .check()
+            .map_err(|e| format!("{origin}, as --quick runs it: {e}"))?;
+        Ok(study)
+    }
+
+    /// Every unit id a full run has (cases, then sweep points), with whether it is static.
+    pub fn unit_ids(&self) -> Vec<(String, bool)> {
+        let cases = self.cases.iter().map(|c| (c.id.clone(), c.static_te));
+        let sweeps = self.sweeps.iter().flat_map(|s| {
+            s.values
+                .iter()
+                .map(|v| (sweep_unit(&s.id, *v), s.static_te))
+        });
+        cases.chain(sweeps).collect()
+    }
+
+    /// The same study as `--quick` runs it.
+    pub fn quick(&self) -> Self {
+        let sweeps = self
+            .sweeps
+            .iter()
+            .filter(|s| s.quick)
+            .map(|s| SweepSpec {
+                values: s.quick_values.clone().unwrap_or_else(|| s.values.clone()),
+                quick_values: None,
+                ..s.clone()
+            })
+            .collect();
+        Self {
+            seeds: self.quick.seeds,
+            t_end_s: self.quick.t_end_s,
+            cases: self.cases.iter().filter(|c| c.quick).cloned().collect(),
+            sweeps,
+            variants: self.variants.iter().filter(|v| v.quick).cloned().collect(),
+            ..self.clone()
+        }
+    }
+
+    fn check(&self) -> Result<(), String> {
+        let name_ok = |id: &str| {
+            !id.is_empty()
+                && id
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+        };
+        let positive = |what: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(format!(
+                    "{what} = {v}: must be a positive number of seconds"
+                ))
+            }
+        };
+        positive("t_end_s", self.t_end_s)?;
+        positive("quick.t_end_s", self.quick.t_end_s)?;
+        for (what, n) in [("seeds", self.seeds), ("quick.seeds", self.quick.seeds)] {
+            if !(2..=100_000).contains(&n) {
+                return Err(format!(
+                    "{what} = {n}: 2 to 100000 gear sets (two at least, for an interval)"
+                ));
+            }
+        }
+        let mut ids = BTreeSet::new();
+        for (table, id) in self
+            .cases
+            .iter()
+            .map(|c| ("case", &c.id))
+            .chain(self.sweeps.iter().map(|s| ("sweep", &s.id)))
+        {
+            if !name_ok(id) {
+                return Err(format!(
+                    "[[{table}]] id = {id:?}: use letters, digits, '-' and '_'"
+                ));
+            }
+            if !ids.insert(id.clone()) {
+                return Err(format!("[[{table}]] id = {id:?}: given twice"));
+            }
+        }
+        for s in &self.sweeps {
+            if s.values.is_empty() || s.values.iter().any(|v| !v.is_finite()) {
+                return Err(format!(
+                    "[[sweep]] {}: values must be a non-empty list of finite numbers",
+                    s.id
+                ));
+            }
+            if let Some(q) = &s.quick_values
+                && let Some(v) = q.iter().find(|v| !s.values.contains(v))
+            {
+                return Err(format!(
+                    "[[sweep]] {}: quick_values holds {v}, which values lacks",
+                    s.id
+                ));
+            }
+        }
+        let units: BTreeSet<String> = self.unit_ids().into_iter().map(|(u, _)| u).collect();
+        let sweeps: BTreeSet<&str> = self.sweeps.iter().map(|s| s.id.as_str()).collect();
+        let metric = |where_: &str, m: &str| {
+            if is_metric(m) {
+                Ok(())
+            } else {
+                Err(format!(
+                    "{where_}: metric {m:?} is not a metric column (see sweep.csv's header)"
+                ))
+            }
+        };
+        let unit = |where_: &str, u: &str| {
+            if units.contains(u) {
+                Ok(())
+            } else {
+                Err(format!(
+                    "{where_}: no unit {u:?} (a [[case]] id or SWEEP[VALUE] of a [[sweep]])"
+                ))
+            }
+        };
+        let mut figures = BTreeSet::new();
+        for f in &self.figures {
+            let at = format!("[[figure]] {}", f.id);
+            if !name_ok(&f.id) || !name_ok(&f.name) || !figures.insert(f.id.clone()) {
+                return Err(format!(
+                    "{at}: id and name must be unique words of letters, digits, '-' and '_'"
+                ));
+            }
+            for u in &f.units {
+                unit(&at, u)?;
+            }
+            for s in &f.sweeps {
+                if !sweeps.contains(s.as_str()) {
+                    return Err(format!("{at}: no [[sweep]] {s:?}"));
+                }
+            }
+            let needs_metric = matches!(f.kind, FigureKind::Sweep | FigureKind::Units);
+            match (&f.metric, needs_metric) {
+                (Some(m), true) => metric(&at, m)?,
+                (None, true) => return Err(format!("{at}: kind {:?} needs metric", f.kind)),
+                _ => {}
+            }
+            let needs = match f.kind {
+                FigureKind::Sweep => f.sweeps.is_empty(),
+                _ => f.units.is_empty(),
+            };
+            if needs {
+                return Err(format!("{at}: give the units or sweeps it shows"));
+            }
+        }
+        let mut claims = BTreeSet::new();
+        for c in &self.claims {
+            let at = format!("[[claim]] {}", c.id);
+            if !name_ok(&c.id) || !claims.insert(c.id.clone()) {
+                return Err(format!("{at}: ids must be unique words"));
+            }
+            if !figures.contains(&c.figure) {
+                return Err(format!(
+                    "{at}: figure {:?} is not a [[figure]] id",
+                    c.figure
+                ));
+            }
+            if c.tests.is_empty() {
+                return Err(format!("{at}: give at least one [[claim.test]]"));
+            }
+            for t in &c.tests {
+                match t {
+                    TestSpec::Paired {
+                        a,
+                        b,
+                        metric: m,
+                        metric_b,
+                        margin_pct,
+                        ..
+                    } => {
+                        unit(&at, a)?;
+                        unit(&at, b)?;
+                        metric(&at, m)?;
+                        if let Some(mb) = metric_b {
+                            metric(&at, mb)?;
+                        }
+                        if !(margin_pct.is_finite() && *margin_pct >= 0.0) {
+                            return Err(format!("{at}: margin_pct must be >= 0 per cent"));
+                        }
+                    }
+                    TestSpec::Ratio {
+                        a,
+                        b,
+                        metric: m,
+                        at_least,
+                    } => {
+                        unit(&at, a)?;
+                        unit(&at, b)?;
+                        metric(&at, m)?;
+                        if !(at_least.is_finite() && *at_least > 0.0) {
+                            return Err(format!("{at}: at_least must be a positive ratio"));
+                        }
+                    }
+                    TestSpec::Argmin {
+                        sweep,
+                        metric: m,
+                        at: value,
+                    } => {
+                        metric(&at, m)?;
+                        let s = self.sweeps.iter().find(|s| &s.id == sweep);
+                        match s {
+                            None => return Err(format!("{at}: no [[sweep]] {sweep:?}")),
+                            Some(s) if !s.values.contains(value) => {
+                                return Err(format!(
+                                    "{at}: sweep {sweep} has no value {value} (at)"
+                                ));
+                            }
+                            _ => {}
+                        }
+                    }
+                    TestSpec::LargestReduction {
+                        a,
+                        b,
+                        metrics,
+                        expected,
+                    } => {
+                        unit(&at, a)?;
+                        unit(&at, b)?;
+                        for m in metrics {
+                            metric(&at, m)?;
+                        }
+                        if !metrics.contains(expected) {
+                            return Err(format!("{at}: expected {expected:?} is not in metrics"));
+                        }
+                    }
+                }
+            }
+        }
+        let mut variants = BTreeSet::new();
+        for v in &self.variants {
+            let at = format!("[[variant]] {}", v.id);
+            if !name_ok(&v.id) || !variants.insert(v.id.clone()) {
+                return Err(format!("{at}: ids must be unique words"));
+            }
+            if let Some(c) = v.claims.iter().find(|c| !claims.contains(*c)) {
+                return Err(format!(
+                    "{at}: claims lists {c:?}, which is no [[claim]] id"
+                ));
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,285 @@
+//! `spurdyn study`: the paper's quick study end to end, claims decided by
+//! construction, and sharded + merged runs identical to one run.
+
+mod common;
+
+use std::path::Path;
+
+use common::{spurdyn, stderr, stdout, temp_dir};
+
+fn ok(args: &[&str]) -> String {
+    let o = spurdyn(args);
+    assert!(o.status.success(), "{args:?} failed: {}", stderr(&o));
+    stdout(&o)
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// Every file under `dir` (relative path and bytes), sorted.
+fn tree(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    fn walk(root: &Path, dir: &Path, out: &mut Vec<(String, Vec<u8>)>) {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                walk(root, &path, out);
+            } else if path.file_name().is_some_and(|n| n != ".lock") {
+                let name = path.strip_prefix(root).unwrap().display().to_string();
+                out.push((name, std::fs::read(&path).unwrap()));
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(dir, dir, &mut out);
+    out.sort();
+    out
+}
+
+#[test]
+fn the_quick_paper_study_writes_every_figure_and_a_claim_per_row() {
+    let out = temp_dir("study", "quick");
+    let o = out.to_str().unwrap();
+    let text = ok(&["study", "paper", "--quick", "--out", o, "--quiet"]);
+    assert!(text.contains("claims:"), "{text}");
+    // The study file, as printed, lists what must be there.
+    let printed = ok(&["study", "paper", "--print"]);
+    let study: toml::Table = toml::from_str(&printed).unwrap();
+    let figures = study["figure"].as_array().unwrap();
+    for f in figures {
+        let stem = format!(
+            "{}-{}",
+            f["id"].as_str().unwrap(),
+            f["name"].as_str().unwrap()
+        );
+        for ext in ["png", "csv"] {
+            let path = out.join("figures").join(format!("{stem}.{ext}"));
+            let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+            assert!(size > 100, "{} missing or empty", path.display());
+        }
+    }
+    for id in [
+        "fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10", "fig11", "fig12", "fig13",
+        "fig14", "fig15", "fig16", "fig17",
+    ] {
+        assert!(
+            figures.iter().any(|f| f["id"].as_str() == Some(id)),
+            "{id} is not in the study"
+        );
+    }
+    // The claim table: a row per claim, with numbers and a verdict that
+    // report.json holds too.
+    let report = json(&out.join("report.json"));
+    let claims = report["claims"].as_array().unwrap();
+    assert_eq!(claims.len(), study["claim"].as_array().unwrap().len());
+    let md = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
+    let table: Vec<&str> = md
+        .lines()
+        .skip_while(|l| !l.starts_with("| claim |"))
+        .skip(2)
+        .take_while(|l| l.starts_with('|'))
+        .collect();
+    assert_eq!(table.len(), claims.len(), "{md}");
+    let verdicts = ["reproduced", "not reproduced", "opposite"];
+    for (row, claim) in table.iter().zip(claims) {
+        let cells: Vec<&str> = row.split(" | ").collect();
+        assert_eq!(
+            cells[0].trim_start_matches("| "),
+            claim["id"].as_str().unwrap()
+        );
+        let verdict = cells[3].trim_matches('*');
+        assert!(verdicts.contains(&verdict), "{row}");
+        let json_verdict = claim["verdict"].as_str().unwrap().replace('_', " ");
+        assert_eq!(verdict, json_verdict, "{row}");
+        // The numbers in the row are report.json's: each test's first
+        // statistic, its mean of B as the report shows it (urad, 4 digits)
+        // or its paired difference in per cent of A (one decimal).
+        assert!(cells[2].chars().any(|c| c.is_ascii_digit()), "{row}");
+        let numbers: Vec<f64> = cells[2]
+            .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-'))
+            .filter_map(|w| w.parse::<f64>().ok())
+            .collect();
+        for test in claim["tests"].as_array().unwrap() {
+            let stats = &test["outcome"]["Ok"]["statistics"][0];
+            let f = |k: &str| stats[k].as_f64().unwrap();
+            let metric = stats["what"].as_str().unwrap().split(' ').next().unwrap();
+            let scale = if metric.ends_with("_rad") { 1e6 } else { 1.0 };
+            let mean_b = f("mean_b") * scale;
+            let diff_pct = 100.0 * f("diff") / f("mean_a").abs();
+            let shown = numbers.iter().any(|v| {
+                (v - mean_b).abs() <= 5e-4 * mean_b.abs() + 1e-9 || (v - diff_pct).abs() <= 0.051
+            });
+            assert!(
+                shown,
+                "neither {mean_b} nor {diff_pct} % ({metric}) in {row}"
+            );
+        }
+    }
+    // Every unit ran over the quick study's 4 seeds.
+    assert_eq!(report["seeds"].as_array().unwrap().len(), 4);
+    assert_eq!(report["failed"].as_array().unwrap().len(), 0);
+}
+
+/// A study of static units: the errors on against the errors off (a perfect
+/// drive's static TE is zero, so "on" is higher by construction).
+fn constructed(out: &Path) -> String {
+    let file = out.with_extension("toml");
+    std::fs::write(
+        &file,
+        r#"
+title = "claims true and false by construction"
+seeds = 3
+t_end_s = 1.5
+[quick]
+seeds = 2
+t_end_s = 1.5
+[[case]]
+id = "errors-on"
+label = "all errors"
+static = true
+[[case]]
+id = "errors-off"
+label = "no errors"
+static = true
+set = ["pair1.profile_error_scale=0.01", "pair1.index_error_scale=0.01", "pair2.profile_error_scale=0.01", "pair2.index_error_scale=0.01"]
+[[figure]]
+id = "f1"
+name = "on-off"
+title = "errors on and off"
+kind = "time"
+units = ["errors-off", "errors-on"]
+[[claim]]
+id = "true"
+statement = "errors raise the static TE"
+figure = "f1"
+reason = "by construction"
+[[claim.test]]
+kind = "paired"
+a = "errors-off"
+b = "errors-on"
+metric = "lte_pp_rad"
+expect = "higher"
+[[claim]]
+id = "false"
+statement = "errors raise the static TE by more than a million per cent"
+figure = "f1"
+reason = "by construction"
+[[claim.test]]
+kind = "paired"
+a = "errors-off"
+b = "errors-on"
+metric = "lte_pp_rad"
+expect = "higher"
+margin_pct = 1e6
+[[claim]]
+id = "reversed"
+statement = "errors lower the static TE"
+figure = "f1"
+reason = "by construction"
+[[claim.test]]
+kind = "paired"
+a = "errors-off"
+b = "errors-on"
+metric = "lte_pp_rad"
+expect = "lower"
+"#,
+    )
+    .unwrap();
+    file.display().to_string()
+}
+
+#[test]
+fn claims_true_and_false_by_construction_get_their_verdicts() {
+    let out = temp_dir("study", "constructed");
+    let file = constructed(&out);
+    ok(&["study", &file, "--out", out.to_str().unwrap(), "--quiet"]);
+    let report = json(&out.join("report.json"));
+    let verdict = |id: &str| {
+        report["claims"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["id"] == id)
+            .unwrap()["verdict"]
+            .as_str()
+            .unwrap()
+            .to_string()
+    };
+    assert_eq!(verdict("true"), "reproduced");
+    assert_eq!(verdict("false"), "not_reproduced");
+    assert_eq!(verdict("reversed"), "opposite");
+    // A bad study file is refused naming the table and key.
+    std::fs::write(
+        &file,
+        std::fs::read_to_string(&file).unwrap().replace(
+            "metric = \"lte_pp_rad\"\nexpect = \"lower\"",
+            "metric = \"lte_pp\"\nexpect = \"lower\"",
+        ),
+    )
+    .unwrap();
+    let o = spurdyn(&["study", &file, "--out", out.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(
+        e.contains("[[claim]] reversed") && e.contains("lte_pp"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_sharded_and_merged_quick_study_is_the_same_as_one_run() {
+    let whole = temp_dir("study", "whole");
+    ok(&[
+        "study",
+        "paper",
+        "--quick",
+        "--out",
+        whole.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let mut shards = Vec::new();
+    for i in 1..=2 {
+        let dir = temp_dir("study", &format!("shard{i}"));
+        let shard = format!("{i}/2");
+        let text = ok(&[
+            "study",
+            "paper",
+            "--quick",
+            "--shard",
+            &shard,
+            "--out",
+            dir.to_str().unwrap(),
+            "--quiet",
+        ]);
+        assert!(
+            !dir.join("REPORT.md").exists(),
+            "a shard writes no report: {text}"
+        );
+        shards.push(dir);
+    }
+    let merged = temp_dir("study", "merged");
+    let mut args = vec!["merge", "--out", merged.to_str().unwrap()];
+    args.extend(shards.iter().map(|d| d.to_str().unwrap()));
+    ok(&args);
+    let (a, b) = (tree(&whole), tree(&merged));
+    let names = |t: &[(String, Vec<u8>)]| t.iter().map(|f| f.0.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&a), names(&b));
+    // Byte for byte, but for the run time a case's summary.json records.
+    let timeless = |bytes: &[u8]| {
+        String::from_utf8_lossy(bytes)
+            .lines()
+            .filter(|l| !l.contains("\"wall_time_s\"") && !l.contains("\"ns_per_rhs_eval\""))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    for ((name, x), (_, y)) in a.iter().zip(&b) {
+        if name.ends_with("summary.json") {
+            assert_eq!(timeless(x), timeless(y), "{name}");
+        } else {
+            assert!(
+                x == y,
+                "{name} differs between the whole and the merged study"
+            );
+        }
+    }
+}
