@@ -25,6 +25,10 @@ commands:
           distribution (cargo bench -p spurdyn-model --bench accuracy -- ARGS;
           `cargo xtask accuracy --help` for the options); writes
           target/accuracy/accuracy.md and accuracy.json
+  study-report [ARGS]
+          run `spurdyn study paper --out target/study-paper ARGS` (release;
+          --resume continues an interrupted run) and copy its REPORT.md,
+          report.json and figures/ to docs/study-paper/, the example the README links
   help    this text";
 
 /// The workspace root (xtask lives one level below it).
@@ -84,6 +88,36 @@ fn accuracy(options: &[String]) -> Result<(), String> {
     cargo(&args)
 }
 
+/// The paper's full study, its report copied under docs/ (the example the
+/// README links): the command that regenerates the committed files.
+fn study_report(options: &[String]) -> Result<(), String> {
+    cargo(&["build", "--release", "-p", "spurdyn-cli"])?;
+    let out = "target/study-paper";
+    let mut args = vec!["study", "paper", "--out", out];
+    args.extend(options.iter().map(String::as_str));
+    run("target/release/spurdyn", &args)?;
+    let (from, to) = (root().join(out), root().join("docs/study-paper"));
+    let _ = std::fs::remove_dir_all(&to);
+    let figures = to.join("figures");
+    std::fs::create_dir_all(&figures)
+        .map_err(|e| format!("cannot create {}: {e}", figures.display()))?;
+    let copy = |name: &str| {
+        std::fs::copy(from.join(name), to.join(name))
+            .map(|_| ())
+            .map_err(|e| format!("cannot copy {name}: {e}"))
+    };
+    copy("REPORT.md")?;
+    copy("report.json")?;
+    let entries = std::fs::read_dir(from.join("figures"))
+        .map_err(|e| format!("cannot read the figures: {e}"))?;
+    for entry in entries {
+        let name = entry.map_err(|e| e.to_string())?.file_name();
+        copy(&format!("figures/{}", name.to_string_lossy()))?;
+    }
+    eprintln!("xtask: wrote {}", to.display());
+    Ok(())
+}
+
 fn test() -> Result<(), String> {
     cargo(&["fmt", "--all", "--", "--check"])?;
     cargo(&[
@@ -122,6 +156,7 @@ fn main() -> ExitCode {
         Some("test") => test(),
         Some("docs") => docs(),
         Some("accuracy") => accuracy(&args.collect::<Vec<_>>()),
+        Some("study-report") => study_report(&args.collect::<Vec<_>>()),
         Some("fmu") => match args.next().as_deref() {
             None => fmu::package_default().map(|_| ()),
             Some("--all") => fmu::package_all().map(|_| ()),

@@ -283,3 +283,103 @@ fn a_sharded_and_merged_quick_study_is_the_same_as_one_run() {
         }
     }
 }
+
+#[test]
+fn verify_reference_reruns_the_closest_verdicts_with_the_reference_integrator() {
+    let out = temp_dir("study", "verify");
+    let file = out.with_extension("toml");
+    std::fs::write(
+        &file,
+        r#"
+title = "a dynamic claim checked with the reference integrator"
+seeds = 2
+t_end_s = 1.2
+[quick]
+seeds = 2
+t_end_s = 1.2
+[[case]]
+id = "light"
+label = "0.05 N m"
+[[case]]
+id = "heavy"
+label = "1 N m"
+set = ["load.torque.torque_nm=1.0"]
+[[case]]
+id = "floor"
+label = "static"
+static = true
+[[figure]]
+id = "f1"
+name = "loads"
+title = "two loads"
+kind = "units"
+units = ["light", "heavy", "floor"]
+metric = "lte_mean_rad"
+[[claim]]
+id = "shift"
+statement = "a heavier load shifts the LTE down"
+figure = "f1"
+reason = "the meshes deflect more"
+[[claim.test]]
+kind = "paired"
+a = "light"
+b = "heavy"
+metric = "lte_mean_rad"
+expect = "lower"
+[[claim]]
+id = "floor"
+statement = "the static TE is below the dynamic"
+figure = "f1"
+reason = "the rattle"
+[[claim.test]]
+kind = "ratio"
+a = "floor"
+b = "light"
+metric = "lte_pp_rad"
+at_least = 1.0
+"#,
+    )
+    .unwrap();
+    let o = out.to_str().unwrap();
+    let file = file.display().to_string();
+    let text = ok(&[
+        "study",
+        &file,
+        "--out",
+        o,
+        "--verify-reference",
+        "1",
+        "--quiet",
+    ]);
+    assert!(text.contains("verified 1 tests"), "{text}");
+    let verify = json(&out.join("verify").join("batch.json"));
+    let cases = verify["cases"].as_array().unwrap();
+    // One test's dynamic units at both seeds, all with the reference integrator.
+    assert!(cases.len() == 2 || cases.len() == 4, "{cases:?}");
+    for c in cases {
+        assert_eq!(c["own"]["integrator"], "reference", "{c}");
+    }
+    let rows = std::fs::read_to_string(out.join("verify").join("study.csv")).unwrap();
+    assert_eq!(rows.lines().count(), 1 + cases.len());
+    let md = std::fs::read_to_string(out.join("verify-reference.md")).unwrap();
+    assert_eq!(
+        md.lines()
+            .filter(|l| l.starts_with("| shift") || l.starts_with("| floor"))
+            .count(),
+        1,
+        "{md}"
+    );
+    // A shard cannot verify: the closest verdicts need the whole study.
+    let e = spurdyn(&[
+        "study",
+        &file,
+        "--out",
+        o,
+        "--verify-reference",
+        "1",
+        "--shard",
+        "1/2",
+    ]);
+    assert!(!e.status.success());
+    assert!(stderr(&e).contains("--verify-reference"), "{}", stderr(&e));
+}

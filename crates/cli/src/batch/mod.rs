@@ -127,6 +127,9 @@ const BATCH_FILES: &[&str] = &[
     "REPORT.md",
     "report.json",
     "figures",
+    "verify",
+    "verify-reference.md",
+    "verify-reference.json",
 ];
 
 /// Makes `dir` (locked) this batch's: an empty directory or one of the same

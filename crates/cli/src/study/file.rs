@@ -122,8 +122,9 @@ pub struct SweepSpec {
     pub quick: bool,
 }
 
-/// Other conditions: the dynamic units of `claims` rerun with `set` added
-/// (ids `UNIT@VARIANT`) and the claims decided again.
+/// Other conditions: the dynamic units of `claims` (and the static ones if
+/// `static`) rerun with `set` added (ids `UNIT@VARIANT`) and the claims
+/// decided again.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct VariantSpec {
@@ -138,6 +139,9 @@ pub struct VariantSpec {
     /// The claims it applies to (empty: every claim with a dynamic unit).
     #[serde(default)]
     pub claims: Vec<String>,
+    /// Rerun the static units too (a window changes them, a drive does not).
+    #[serde(default, rename = "static")]
+    pub static_te: bool,
     /// Part of `--quick`.
     #[serde(default)]
     pub quick: bool,

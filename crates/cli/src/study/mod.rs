@@ -147,7 +147,7 @@ impl Plan {
             let wanted = variant_bases(&study, v);
             for i in 0..base_count {
                 let u = units[i].clone();
-                if u.static_te || !wanted.contains(&u.id) {
+                if (u.static_te && !v.static_te) || !wanted.contains(&u.id) {
                     continue;
                 }
                 units.push(Unit {
