@@ -28,7 +28,8 @@ commands:
   study-report [ARGS]
           run `spurdyn study paper --out target/study-paper ARGS` (release;
           --resume continues an interrupted run) and copy its REPORT.md,
-          report.json and figures/ to docs/study-paper/, the example the README links
+          report.json, figures/ and verify-reference.md (if asked for) to
+          docs/study-paper/, the example the README links
   help    this text";
 
 /// The workspace root (xtask lives one level below it).
@@ -108,6 +109,11 @@ fn study_report(options: &[String]) -> Result<(), String> {
     };
     copy("REPORT.md")?;
     copy("report.json")?;
+    for optional in ["verify-reference.md", "verify-reference.json"] {
+        if from.join(optional).is_file() {
+            copy(optional)?;
+        }
+    }
     let entries = std::fs::read_dir(from.join("figures"))
         .map_err(|e| format!("cannot read the figures: {e}"))?;
     for entry in entries {

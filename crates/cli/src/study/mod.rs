@@ -84,8 +84,6 @@ pub struct Unit {
     pub sets: Vec<String>,
     /// Static TE.
     pub static_te: bool,
-    /// The base unit of a variant's unit.
-    pub base: Option<String>,
 }
 
 /// A study expanded into units and seeds.
@@ -123,7 +121,6 @@ impl Plan {
                     .chain(c.set.iter().cloned())
                     .collect(),
                 static_te: c.static_te,
-                base: None,
             });
         }
         for s in &study.sweeps {
@@ -138,7 +135,6 @@ impl Plan {
                     scenario: s.scenario.clone(),
                     sets,
                     static_te: s.static_te,
-                    base: None,
                 });
             }
         }
@@ -154,7 +150,6 @@ impl Plan {
                     id: variant_unit(&u.id, &v.id),
                     label: format!("{} ({})", u.label, v.label),
                     sets: u.sets.iter().chain(&v.set).cloned().collect(),
-                    base: Some(u.id.clone()),
                     ..u
                 });
             }
