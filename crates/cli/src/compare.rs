@@ -76,10 +76,11 @@ pub struct CompareArgs {
     quiet: bool,
 }
 
-/// Parses `--seeds`: `FIRST:LAST` (inclusive) or `a,b,c`.
-fn seeds(text: &str) -> Result<Vec<u64>, String> {
+/// Parses a seed list given to `option` (`--seeds`): `FIRST:LAST`
+/// (inclusive) or `a,b,c`.
+pub fn seeds(option: &str, text: &str) -> Result<Vec<u64>, String> {
     let bad =
-        || format!("--seeds {text}: expected FIRST:LAST (e.g. 1:16) or a comma list of seeds");
+        || format!("{option} {text}: expected FIRST:LAST (e.g. 1:16) or a comma list of seeds");
     let seeds: Vec<u64> = match text.split_once(':') {
         Some((a, b)) => {
             let (a, b): (u64, u64) = (
@@ -88,7 +89,7 @@ fn seeds(text: &str) -> Result<Vec<u64>, String> {
             );
             if b < a || b - a >= 100_000 {
                 return Err(format!(
-                    "--seeds {text}: LAST must be at least FIRST and at most 99999 seeds"
+                    "{option} {text}: LAST must be at least FIRST and at most 99999 seeds"
                 ));
             }
             (a..=b).collect()
@@ -102,7 +103,7 @@ fn seeds(text: &str) -> Result<Vec<u64>, String> {
     unique.sort_unstable();
     unique.dedup();
     if unique.len() != seeds.len() {
-        return Err(format!("--seeds {text}: a seed is given twice"));
+        return Err(format!("{option} {text}: a seed is given twice"));
     }
     Ok(seeds)
 }
@@ -317,7 +318,7 @@ pub fn run(args: &CompareArgs) -> Result<String, String> {
     if args.threads == Some(0) {
         return Err("--threads 0: at least one thread".into());
     }
-    let seeds = seeds(&args.seeds)?;
+    let seeds = seeds("--seeds", &args.seeds)?;
     if seeds.len() < 2 {
         return Err(format!(
             "--seeds {}: at least two seeds, for an interval",
@@ -481,10 +482,13 @@ mod tests {
 
     #[test]
     fn seeds_parse_ranges_and_lists() {
-        assert_eq!(seeds("1:4"), Ok(vec![1, 2, 3, 4]));
-        assert_eq!(seeds("7, 3,9"), Ok(vec![7, 3, 9]));
+        assert_eq!(seeds("--seeds", "1:4"), Ok(vec![1, 2, 3, 4]));
+        assert_eq!(seeds("--seeds", "7, 3,9"), Ok(vec![7, 3, 9]));
         for bad in ["4:1", "a:b", "1,1", "", "1:200000"] {
-            assert!(seeds(bad).unwrap_err().starts_with("--seeds"), "{bad}");
+            assert!(
+                seeds("--seeds", bad).unwrap_err().starts_with("--seeds"),
+                "{bad}"
+            );
         }
     }
 }

@@ -15,6 +15,7 @@ mod init;
 mod merge;
 mod modes;
 mod montecarlo;
+mod optimize;
 mod params;
 mod plot;
 mod plot_cmd;
@@ -64,6 +65,8 @@ enum Command {
     Montecarlo(montecarlo::MonteCarloArgs),
     /// Two scenarios over the same gear sets: paired differences with 95 % intervals.
     Compare(compare::CompareArgs),
+    /// A design robust over gear sets: minimise a metric over --vary keys, verified out of sample.
+    Optimize(optimize::OptimizeArgs),
     /// A whole study (`paper`: the reference paper's, claim by claim) over many gear sets.
     Study(study::StudyArgs),
     /// Join the directories of a sharded sweep, Monte Carlo or study.
@@ -117,6 +120,7 @@ fn main() -> ExitCode {
         Command::Montecarlo(args) => montecarlo::run(args),
         Command::Compare(args) => compare::run(args),
         Command::Study(args) => study::run(args),
+        Command::Optimize(args) => optimize::run(args),
         Command::Merge(args) => merge::run(args),
         Command::Init(args) => init::init(args),
         Command::Scenarios => init::scenarios(),

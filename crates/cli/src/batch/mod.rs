@@ -51,7 +51,7 @@ pub fn interrupted() -> bool {
 
 /// Catches Ctrl-C for the rest of the process: the first stops the batch
 /// after the cases being run, a second one ends the process at once.
-fn catch_ctrl_c() -> Result<(), String> {
+pub fn catch_ctrl_c() -> Result<(), String> {
     static CAUGHT: OnceLock<Result<(), String>> = OnceLock::new();
     CAUGHT
         .get_or_init(|| {

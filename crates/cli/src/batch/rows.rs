@@ -85,6 +85,11 @@ pub static METRICS: LazyLock<Vec<Metric>> = LazyLock::new(|| {
     scalars.chain(peaks).collect()
 });
 
+/// The value of metric column `name` in `m` (None for an unknown name).
+pub fn metric_of(m: &Metrics, name: &str) -> Option<f64> {
+    METRICS.iter().find(|c| c.name == name).map(|c| c.read(m))
+}
+
 /// Whether `name` is a metric column.
 pub fn is_metric(name: &str) -> bool {
     METRICS.iter().any(|m| m.name == name)

@@ -1,0 +1,445 @@
+//! `spurdyn optimize`: a design robust over gear sets, verified out of
+//! sample. Candidates (values of the `--vary` keys) are judged by a metric's
+//! mean, 95th percentile or worst case over the same error seeds (common
+//! random numbers); the search (`search.rs`: enumeration of the discrete
+//! keys, argmin's Nelder-Mead over the continuous ones) stays inside the
+//! bounds and the evaluation budget. Every evaluation is appended to
+//! `history.csv` as it finishes, which is also what `--resume` reads: the
+//! search is deterministic, so a resumed run asks for the same candidates
+//! and finds the finished ones there. The optimum is then re-evaluated on
+//! gear sets the search never saw (`--verify-seeds`) and with the reference
+//! integrator: picking the best of many noisy candidates also picks their
+//! noise, and the out-of-sample figure shows how much.
+
+mod evaluate;
+mod outputs;
+pub mod search;
+
+use std::collections::BTreeMap;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use serde::{Deserialize, Serialize};
+
+use crate::ScenarioArgs;
+use crate::run::{DynamicArgs, Mode};
+use evaluate::{Constraint, Evaluation, Problem, Robust};
+use search::{Budgeted, Domain, Point, Variable};
+
+/// Arguments of `spurdyn optimize`.
+#[derive(Debug, Args)]
+pub struct OptimizeArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// A varied key: `KEY=LO:HI` (continuous) or `KEY=V1,V2,...` (discrete),
+    /// e.g. --vary load.torque.amplitude_nm=0:0.4 --vary pair2.grade=4,5,6 (repeatable).
+    #[arg(long = "vary", value_name = "KEY=RANGE", required = true)]
+    vary: Vec<String>,
+    /// The metric minimised (a column of sweep.csv).
+    #[arg(long, default_value = "lte_pp_rad")]
+    objective: String,
+    /// How the objective is taken over the seeds.
+    #[arg(long, value_enum, default_value = "mean")]
+    robust: Robust,
+    /// The gear sets of the search, `FIRST:LAST` or a list.
+    #[arg(long, default_value = "1:16")]
+    seeds: String,
+    /// Distinct candidates evaluated at most.
+    #[arg(long, default_value_t = 60)]
+    budget: usize,
+    /// Gear sets the search never sees, for the out-of-sample check.
+    #[arg(long, default_value = "101:132")]
+    verify_seeds: String,
+    /// A bound on another metric's robust statistic, `METRIC<=X` or `METRIC>=X` (repeatable).
+    #[arg(long = "constraint", value_name = "METRIC<=X")]
+    constraints: Vec<String>,
+    /// A second objective: the candidates that no other beats in both are
+    /// written as the trade-off (pareto.csv, pareto.png).
+    #[arg(long, value_name = "METRIC2")]
+    pareto: Option<String>,
+    #[command(flatten)]
+    dynamic: DynamicArgs,
+    /// Optimise the static TE instead of a time integration.
+    #[arg(long = "static")]
+    static_te: bool,
+    /// Skip the reference integrator's check of the optimum.
+    #[arg(long)]
+    skip_reference: bool,
+    /// Output directory (created if missing).
+    #[arg(long)]
+    out: PathBuf,
+    /// Continue an interrupted run in --out (the same options).
+    #[arg(long)]
+    resume: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// No progress lines.
+    #[arg(long)]
+    quiet: bool,
+    /// Stop after this many new evaluations, as an interruption would (for tests).
+    #[arg(long, hide = true)]
+    stop_after: Option<usize>,
+}
+
+/// What `--resume` must find unchanged: everything that decides the history.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct Setup {
+    scenario: String,
+    sets: Vec<String>,
+    vary: Vec<String>,
+    objective: String,
+    robust: String,
+    seeds: Vec<u64>,
+    budget: usize,
+    constraints: Vec<String>,
+    pareto: Option<String>,
+    mode: String,
+    t_end: Option<f64>,
+}
+
+const SETUP: &str = "optimize-setup.json";
+const HISTORY: &str = "history.csv";
+
+/// Parses one `--vary`.
+fn variable(text: &str) -> Result<Variable, String> {
+    let bad = || {
+        format!(
+            "--vary {text}: expected KEY=LO:HI (e.g. load.torque.amplitude_nm=0:0.4) or KEY=V1,V2,... (e.g. pair2.grade=4,5,6)"
+        )
+    };
+    let (key, range) = text.split_once('=').ok_or_else(bad)?;
+    let key = key.trim().to_string();
+    if key.is_empty() {
+        return Err(bad());
+    }
+    if let Some((lo, hi)) = range.split_once(':') {
+        let parse = |s: &str| s.trim().parse::<f64>().ok().filter(|v| v.is_finite());
+        let (lo, hi) = (parse(lo).ok_or_else(bad)?, parse(hi).ok_or_else(bad)?);
+        if lo >= hi {
+            return Err(format!("--vary {text}: LO must be below HI"));
+        }
+        return Ok(Variable {
+            key,
+            domain: Domain::Continuous { lo, hi },
+        });
+    }
+    let values: Vec<(f64, String)> = range
+        .split(',')
+        .map(str::trim)
+        .enumerate()
+        .map(|(i, v)| (v.parse::<f64>().unwrap_or(i as f64), v.to_string()))
+        .collect();
+    if values.iter().any(|(_, t)| t.is_empty()) {
+        return Err(bad());
+    }
+    Ok(Variable {
+        key,
+        domain: Domain::Discrete(values),
+    })
+}
+
+/// Checks that every bound and listed value builds a valid scenario.
+fn check_variables(args: &OptimizeArgs, variables: &[Variable]) -> Result<(), String> {
+    for v in variables {
+        let values: Vec<String> = match &v.domain {
+            Domain::Continuous { lo, hi } => vec![search::text(*lo), search::text(*hi)],
+            Domain::Discrete(values) => values.iter().map(|(_, t)| t.clone()).collect(),
+        };
+        for value in values {
+            let mut sets = args.scenario.sets.clone();
+            sets.push(format!("{}={value}", v.key));
+            let edits = spurdyn_scenario::Edit::parse_all(&sets).map_err(|e| e.to_string())?;
+            spurdyn_scenario::Scenario::load(&args.scenario.scenario, &edits)
+                .map_err(|e| format!("--vary {}={value}: {e}", v.key))?;
+        }
+    }
+    Ok(())
+}
+
+/// One line of history.csv.
+fn history_line(index: usize, e: &Evaluation) -> String {
+    let mut fields = vec![index.to_string()];
+    fields.extend(e.point.iter().flatten().cloned());
+    fields.push(format!("{:?}", e.objective));
+    fields.push(e.feasible.to_string());
+    fields.push(format!("{:?}", e.cost()));
+    for metric in &e.values {
+        fields.extend(metric.iter().map(|v| format!("{v:?}")));
+    }
+    fields.push(
+        e.error
+            .clone()
+            .unwrap_or_default()
+            .replace([',', '\n', '\r'], " "),
+    );
+    fields.join(",") + "\n"
+}
+
+fn history_header(problem: &Problem, seeds: &[u64]) -> String {
+    let mut fields = vec!["eval".to_string()];
+    fields.extend(problem.keys.iter().cloned());
+    fields.extend(["objective", "feasible", "cost"].map(String::from));
+    for m in problem.metrics() {
+        fields.extend(seeds.iter().map(|s| format!("{m}@s{s}")));
+    }
+    fields.push("error".into());
+    fields.join(",") + "\n"
+}
+
+/// The finished evaluations of a history file, by point (a torn last line is dropped).
+fn read_history(path: &Path, problem: &Problem, seeds: &[u64]) -> Result<Vec<Evaluation>, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("--resume: cannot read {}: {e}", path.display()))?;
+    let metrics = problem.metrics().len();
+    let expected = 1 + problem.keys.len() + 3 + metrics * seeds.len() + 1;
+    // A line without its newline was torn by the interruption.
+    let complete = if text.ends_with('\n') {
+        text.as_str()
+    } else {
+        text.rsplit_once('\n').map_or("", |(head, _)| head)
+    };
+    let mut out = Vec::new();
+    for line in complete.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != expected {
+            continue;
+        }
+        let k = problem.keys.len();
+        let number = |s: &str| s.parse::<f64>().unwrap_or(f64::NAN);
+        let values = (0..metrics)
+            .map(|m| {
+                (0..seeds.len())
+                    .map(|s| number(f[1 + k + 3 + m * seeds.len() + s]))
+                    .collect()
+            })
+            .collect();
+        out.push(Evaluation {
+            point: Some(f[1..1 + k].iter().map(|s| s.to_string()).collect()),
+            seeds: seeds.to_vec(),
+            values,
+            objective: number(f[1 + k]),
+            feasible: f[1 + k + 1] == "true",
+            error: Some(f[expected - 1].to_string()).filter(|e| !e.is_empty()),
+        });
+    }
+    Ok(out)
+}
+
+/// Runs `spurdyn optimize`.
+pub fn run(args: &OptimizeArgs) -> Result<String, String> {
+    if args.threads == Some(0) {
+        return Err("--threads 0: at least one thread".into());
+    }
+    if args.budget == 0 {
+        return Err("--budget 0: at least one evaluation".into());
+    }
+    if !crate::batch::rows::is_metric(&args.objective) {
+        return Err(format!(
+            "--objective {}: not a metric column (see sweep.csv's header)",
+            args.objective
+        ));
+    }
+    if let Some(p) = &args.pareto
+        && !crate::batch::rows::is_metric(p)
+    {
+        return Err(format!("--pareto {p}: not a metric column"));
+    }
+    let variables: Vec<Variable> = args
+        .vary
+        .iter()
+        .map(|v| variable(v))
+        .collect::<Result<_, _>>()?;
+    let seeds = crate::compare::seeds("--seeds", &args.seeds)?;
+    let verify = crate::compare::seeds("--verify-seeds", &args.verify_seeds)?;
+    if let Some(s) = verify.iter().find(|s| seeds.contains(s)) {
+        return Err(format!(
+            "--verify-seeds {}: seed {s} is also a search seed; out of sample means gear sets the search never saw",
+            args.verify_seeds
+        ));
+    }
+    if seeds.len() < 2 || verify.len() < 2 {
+        return Err(
+            "--seeds and --verify-seeds: at least two gear sets each, for an interval".into(),
+        );
+    }
+    let constraints: Vec<Constraint> = args
+        .constraints
+        .iter()
+        .map(|c| Constraint::parse(c))
+        .collect::<Result<_, _>>()?;
+    check_variables(args, &variables)?;
+    let mode = if args.static_te {
+        Mode::Static
+    } else {
+        Mode::Dynamic(args.dynamic.kind()?)
+    };
+    let problem = Problem {
+        scenario: args.scenario.scenario.clone(),
+        sets: args.scenario.sets.clone(),
+        keys: variables.iter().map(|v| v.key.clone()).collect(),
+        mode,
+        t_end: args.dynamic.t_end,
+        objective: args.objective.clone(),
+        robust: args.robust,
+        constraints,
+        pareto: args.pareto.clone(),
+    };
+    let setup = Setup {
+        scenario: problem.scenario.clone(),
+        sets: problem.sets.clone(),
+        vary: args.vary.clone(),
+        objective: problem.objective.clone(),
+        robust: format!("{:?}", args.robust),
+        seeds: seeds.clone(),
+        budget: args.budget,
+        constraints: args.constraints.clone(),
+        pareto: args.pareto.clone(),
+        mode: mode.name().into(),
+        t_end: args.dynamic.t_end,
+    };
+    let work = || optimize(args, &problem, &variables, &setup, &verify);
+    match args.threads {
+        None => work(),
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| format!("--threads {n}: {e}"))?
+            .install(work),
+    }
+}
+
+fn optimize(
+    args: &OptimizeArgs,
+    problem: &Problem,
+    variables: &[Variable],
+    setup: &Setup,
+    verify: &[u64],
+) -> Result<String, String> {
+    let dir = &args.out;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| format!("cannot create --out {}: {e}", dir.display()))?;
+    let _lock = crate::batch::lock::DirLock::acquire(dir)?;
+    crate::batch::catch_ctrl_c()?;
+    let seeds = &setup.seeds;
+    let history = dir.join(HISTORY);
+    let mut done: BTreeMap<Point, Evaluation> = BTreeMap::new();
+    if args.resume {
+        let text = std::fs::read_to_string(dir.join(SETUP))
+            .map_err(|e| format!("--resume: nothing to resume in {} ({e})", dir.display()))?;
+        let old: Setup = serde_json::from_str(&text).map_err(|e| format!("{SETUP}: {e}"))?;
+        if old != *setup {
+            return Err(format!(
+                "--resume: {} holds another optimization (other scenario, keys, seeds or options); use a new --out",
+                dir.display()
+            ));
+        }
+        let kept = read_history(&history, problem, seeds)?;
+        // Rewrite without a torn last line before appending.
+        let mut text = history_header(problem, seeds);
+        for (i, e) in kept.iter().enumerate() {
+            text.push_str(&history_line(i + 1, e));
+        }
+        crate::atomic::write(&history, text)?;
+        done = kept
+            .into_iter()
+            .filter_map(|e| Some((e.point.clone()?, e)))
+            .collect();
+    } else {
+        if dir.join(SETUP).exists() || history.exists() {
+            return Err(format!(
+                "--out {} already holds an optimization: --resume continues it, or give a new --out",
+                dir.display()
+            ));
+        }
+        crate::atomic::write(&dir.join(SETUP), crate::to_json(setup)? + "\n")?;
+        crate::atomic::write(&history, history_header(problem, seeds))?;
+    }
+    let mut file = std::fs::OpenOptions::new()
+        .append(true)
+        .open(&history)
+        .map_err(|e| format!("cannot open {}: {e}", history.display()))?;
+    let mut evaluations: Vec<Evaluation> = Vec::new();
+    let mut new = 0usize;
+    let quiet = args.quiet;
+    let mut budgeted = Budgeted::new(
+        |point: &Point| -> Result<f64, String> {
+            let e = match done.get(point) {
+                Some(e) => e.clone(),
+                None => {
+                    if crate::batch::interrupted() {
+                        return Err("interrupted".into());
+                    }
+                    if args.stop_after.is_some_and(|n| new >= n) {
+                        return Err("stopped".into());
+                    }
+                    let e = problem.evaluate(Some(point), seeds, problem.mode);
+                    file.write_all(history_line(evaluations.len() + 1, &e).as_bytes())
+                        .and_then(|_| file.flush())
+                        .map_err(|err| format!("cannot append to {}: {err}", history.display()))?;
+                    new += 1;
+                    e
+                }
+            };
+            if !quiet {
+                eprintln!(
+                    "evaluation {}: {} -> {} {:.6e}{}",
+                    evaluations.len() + 1,
+                    point.join(", "),
+                    problem.objective,
+                    e.objective,
+                    if e.feasible { "" } else { " (infeasible)" }
+                );
+            }
+            let cost = e.cost();
+            evaluations.push(e);
+            Ok(cost)
+        },
+        args.budget,
+    );
+    let searched = search::minimize(variables, args.budget, &mut |p| budgeted.call(p));
+    drop(budgeted);
+    match searched {
+        Err(e) if e == "interrupted" => {
+            return Err(format!(
+                "interrupted: {} evaluations are kept in {}; continue with: {} --resume",
+                evaluations.len(),
+                history.display(),
+                crate::batch::command_line()
+            ));
+        }
+        Err(e) if e == "stopped" => {
+            return Err(format!(
+                "stopped after {new} new evaluations as asked (--stop-after); --resume continues"
+            ));
+        }
+        Err(e) => return Err(e),
+        Ok(()) => {}
+    }
+    outputs::finish(args, problem, &evaluations, verify, dir)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn vary_parses_ranges_and_lists_and_names_itself_in_errors() {
+        assert_eq!(
+            variable("load.torque.amplitude_nm=0:0.4").unwrap().domain,
+            Domain::Continuous { lo: 0.0, hi: 0.4 }
+        );
+        assert_eq!(
+            variable("pair2.grade=4,5, 6").unwrap().domain,
+            Domain::Discrete(vec![
+                (4.0, "4".into()),
+                (5.0, "5".into()),
+                (6.0, "6".into())
+            ])
+        );
+        for bad in ["x", "=1:2", "k=1:1", "k=a:2", "k=1,,2"] {
+            assert!(variable(bad).unwrap_err().starts_with("--vary"), "{bad}");
+        }
+    }
+}
