@@ -45,7 +45,14 @@ fn a_one_dimensional_optimum_agrees_with_a_fine_sweep() {
     let o = out.join("optimize");
     ok(&with(
         AMPLITUDE,
-        &["--budget", "30", "--out", o.to_str().unwrap()],
+        &[
+            "--budget",
+            "30",
+            "--pareto",
+            "max_abs_f2_n",
+            "--out",
+            o.to_str().unwrap(),
+        ],
     ));
     let report = json(&o.join("optimize.json"));
     let x: f64 = report["optimum"][0][1].as_str().unwrap().parse().unwrap();
@@ -93,6 +100,44 @@ fn a_one_dimensional_optimum_agrees_with_a_fine_sweep() {
         .copied()
         .min_by(|p, q| p.1.total_cmp(&q.1))
         .unwrap();
+    // The trade-off against the peak mesh force of pair 2: no candidate of
+    // the history beats a front point in both.
+    let front = std::fs::read_to_string(o.join("pareto.csv")).unwrap();
+    let history = std::fs::read_to_string(o.join("history.csv")).unwrap();
+    let h: Vec<&str> = history.lines().next().unwrap().split(',').collect();
+    let force: Vec<usize> = (0..h.len())
+        .filter(|i| h[*i].starts_with("max_abs_f2_n@"))
+        .collect();
+    let candidates: Vec<(f64, f64)> = history
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            let mean = force
+                .iter()
+                .map(|i| f[*i].parse::<f64>().unwrap())
+                .sum::<f64>()
+                / 3.0;
+            (f[2].parse().unwrap(), mean)
+        })
+        .collect();
+    let rows: Vec<(f64, f64)> = front
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (f[1].parse().unwrap(), f[2].parse().unwrap())
+        })
+        .collect();
+    assert!(!rows.is_empty());
+    for (obj, second) in &rows {
+        assert!(
+            !candidates
+                .iter()
+                .any(|(o2, s2)| o2 < obj && s2 < &(second * (1.0 - 1e-12))),
+            "({obj}, {second}) is dominated"
+        );
+    }
     // At least as good as the best grid point, and within one grid step of it.
     assert!(
         best <= best_grid * (1.0 + 1e-9),
