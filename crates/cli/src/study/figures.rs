@@ -13,7 +13,7 @@ use super::claims::Data as _;
 use super::file::{FigureKind, FigureSpec};
 use super::{Results, case_of, relative};
 use crate::compare::t95;
-use crate::plot::{Curve, Figure, Panel, SIZE, Series, pale, palette, write_figure};
+use crate::plot::{Curve, Figure, Panel, SIZE, Series, decimate, pale, palette, write_figure};
 use crate::plot_cmd::{PlotArgs, figure_of};
 
 /// A written figure.
@@ -72,17 +72,29 @@ pub fn write_all(results: &Results, dir: &Path) -> Result<Vec<Written>, String> 
         .collect()
 }
 
-/// The CSV of what a figure draws: panel, curve, x, y.
+/// The CSV of what a figure draws: panel, curve, x, y. Long curves (the
+/// time series) are reduced as the picture reduces them, to each pixel
+/// column's first, lowest, highest and last point: the same extremes, in
+/// kilobytes instead of megabytes.
 fn data_of(figure: &Figure) -> String {
     let mut text = String::from("panel,curve,x,y\n");
     for (p, panel) in figure.panels.iter().enumerate() {
+        let xs = panel
+            .curves
+            .iter()
+            .flat_map(|c| c.series.points.iter().map(|q| q.0));
+        let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(x), hi.max(x))
+        });
+        let range = panel.x_range.clone().unwrap_or(lo..hi);
         for curve in &panel.curves {
+            let points = decimate(&curve.series.points, &range, figure.size.0 as usize);
             let label = if curve.series.label.contains([',', '"']) {
                 format!("\"{}\"", curve.series.label.replace('"', "\"\""))
             } else {
                 curve.series.label.clone()
             };
-            for (x, y) in &curve.series.points {
+            for (x, y) in &points {
                 text.push_str(&format!("{},{label},{x},{y}\n", p + 1));
             }
         }
