@@ -300,7 +300,9 @@ fn sweep_panel(spec: &FigureSpec, results: &Results) -> Panel {
     let mut curves = Vec::new();
     let mut keys = Vec::new();
     for (i, sweep) in spec.sweeps.iter().enumerate() {
-        if let Some(s) = results.plan.study.sweeps.iter().find(|s| &s.id == sweep) {
+        if let Some(s) = results.plan.study.sweeps.iter().find(|s| &s.id == sweep)
+            && !keys.contains(&s.key)
+        {
             keys.push(s.key.clone());
         }
         let label = results
