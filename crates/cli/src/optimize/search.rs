@@ -45,6 +45,22 @@ pub type Point = Vec<String>;
 /// Nelder-Mead runs per combination at most (the first and its restarts).
 const RESTARTS: usize = 6;
 
+/// Bases of the Halton sequence, one per continuous variable (cycled).
+const PRIMES: [usize; 8] = [2, 3, 5, 7, 11, 13, 17, 19];
+
+/// The `k`-th element of the van der Corput sequence in `base` (0 at k = 0,
+/// then 1/2, 1/4, 3/4, ... in base 2): evenly spread points of [0, 1).
+/// The centre of the box is the first sample, so it is shifted by a half.
+fn halton(k: usize, base: usize) -> f64 {
+    let (mut k, mut f, mut r) = (k, 1.0, 0.0);
+    while k > 0 {
+        f /= base as f64;
+        r += f * (k % base) as f64;
+        k /= base;
+    }
+    (r + 0.5).fract()
+}
+
 /// The shortest text that reads back as `v` (the edit and the history's key).
 pub fn text(v: f64) -> String {
     format!("{v:?}")
@@ -157,10 +173,14 @@ pub fn minimize(
                 Err(e) => return Err(e),
             }
         }
-        // A simplex around the box's centre (z = 0), each vertex about a
-        // third of the box away along one axis; when it has converged with
-        // budget left, a smaller one around the best point so far (restarts
-        // keep Nelder-Mead from stalling on a degenerate simplex).
+        // First a space-filling sample of the box (a Halton sequence, a
+        // quarter of the share): Nelder-Mead is a local method and the
+        // drive's objectives have narrow valleys (a sine load helps only at
+        // the input's frequency and the right phase). Then a simplex around
+        // the best point, each vertex a sixth of the box away along one
+        // axis; when it has converged with budget left, a smaller one around
+        // the best point so far (restarts keep Nelder-Mead from stalling on
+        // a degenerate simplex).
         let n = continuous.len();
         let objective = Objective {
             continuous: continuous.clone(),
@@ -171,8 +191,30 @@ pub fn minimize(
             exhausted: RefCell::new(false),
         };
         let spent = RefCell::new(0usize);
-        let mut centre = vec![0.0; n];
-        let mut step = std::f64::consts::FRAC_PI_6 * 3.0_f64.sqrt();
+        let limited = Limited {
+            inner: &objective,
+            spent: &spent,
+            share,
+        };
+        let samples = if share >= 4 * (n + 2) { share / 4 } else { 1 };
+        for k in 0..samples {
+            // The centre first (k = 0), then Halton points.
+            let z: Vec<f64> = (0..n)
+                .map(|d| (2.0 * halton(k, PRIMES[d % PRIMES.len()]) - 1.0).asin())
+                .collect();
+            if limited.cost(&z).is_err() {
+                break;
+            }
+        }
+        if let Some(e) = failure.borrow_mut().take() {
+            return Err(e);
+        }
+        let mut centre = objective
+            .best
+            .borrow()
+            .as_ref()
+            .map_or(vec![0.0; n], |(z, _)| z.clone());
+        let mut step = 0.5;
         for _ in 0..RESTARTS {
             let before = *spent.borrow();
             let mut simplex = vec![centre.clone()];
@@ -324,6 +366,23 @@ mod tests {
         // A minimum on the boundary is reached (the sine map touches it).
         let (p, _, _) = run(&[box_(0.0, 1.0, "x")], 100, |x| (x[0] + 2.0).powi(2));
         assert!(p[0].parse::<f64>().unwrap() < 1e-6, "{p:?}");
+    }
+
+    #[test]
+    fn the_space_filling_start_finds_a_narrow_well_away_from_the_centre() {
+        // A broad well at the centre, where Nelder-Mead alone would settle,
+        // and a narrow, deeper one near the edge.
+        let f = |x: &[f64]| {
+            -0.5 * (-(x[0] - 0.5).powi(2) / 0.1).exp()
+                - 2.0 * (-(x[0] - 0.9).powi(2) / 0.0018).exp()
+        };
+        let (p, v, _) = run(&[box_(0.0, 1.0, "x")], 60, f);
+        let x: f64 = p[0].parse().unwrap();
+        assert!((x - 0.9).abs() < 1e-3, "{x} {v}");
+        assert_eq!(halton(0, 2), 0.5);
+        assert_eq!(halton(1, 2), 0.0);
+        assert_eq!(halton(2, 2), 0.75);
+        assert!((halton(1, 3) - (1.0 / 3.0 + 0.5)).abs() < 1e-15);
     }
 
     #[test]
