@@ -153,6 +153,22 @@ fn mean_std(x: &[f64]) -> (f64, f64) {
     (mean, var.sqrt())
 }
 
+/// Mean, sample standard deviation and the half-width of the mean's 95 %
+/// Student-t interval (NaN for one value); None when empty.
+pub fn mean_ci(values: &[f64]) -> Option<(f64, f64, f64)> {
+    let n = values.len();
+    if n == 0 {
+        return None;
+    }
+    let (mean, sd) = mean_std(values);
+    let half = if n > 1 {
+        t95(n - 1) * sd / (n as f64).sqrt()
+    } else {
+        f64::NAN
+    };
+    Some((mean, sd, half))
+}
+
 /// The two-sided 95 % quantile of Student's t with `df` degrees of freedom.
 pub fn t95(df: usize) -> f64 {
     StudentsT::new(0.0, 1.0, df as f64).map_or(f64::NAN, |t| t.inverse_cdf(0.975))

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{listing, spurdyn, stderr};
+use common::{listing, ok, spurdyn, stderr};
 
 use std::path::{Path, PathBuf};
 
@@ -14,16 +14,6 @@ use spurdyn_model::Inputs;
 use spurdyn_model::metrics::metrics;
 use spurdyn_model::simulation::sample_of;
 use spurdyn_scenario::{Edit, Scenario};
-
-fn ok(args: &[&str]) -> String {
-    let out = spurdyn(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
 
 fn fails(args: &[&str]) -> String {
     let out = spurdyn(args);

@@ -5,17 +5,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{spurdyn, stderr, stdout, temp_dir};
-
-fn ok(args: &[&str]) -> String {
-    let o = spurdyn(args);
-    assert!(o.status.success(), "{args:?} failed: {}", stderr(&o));
-    stdout(&o)
-}
-
-fn json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
+use common::{json, ok, spurdyn, stderr, temp_dir};
 
 /// The static-TE problem the tests share: the sine load's amplitude of the
 /// optimized design, over three gear sets.

@@ -185,6 +185,22 @@ fn claim(manifest: &Manifest, dir: &Path, force: bool) -> Result<(), String> {
     Ok(())
 }
 
+/// Runs `work` on a pool of `threads` workers (`--threads`), or on rayon's
+/// global pool (all cores) when `None`.
+pub fn on_threads<T: Send>(
+    threads: Option<usize>,
+    work: impl FnOnce() -> T + Send,
+) -> Result<T, String> {
+    match threads {
+        None => Ok(work()),
+        Some(n) => Ok(rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| format!("--threads {n}: {e}"))?
+            .install(work)),
+    }
+}
+
 /// This process's command line, quoted for a POSIX shell where needed.
 pub fn command_line() -> String {
     std::env::args()
@@ -255,14 +271,7 @@ pub fn run(manifest: &Manifest, dir: &Path, execution: Execution) -> Result<Vec<
             Ok(())
         })
     };
-    let outcome = match execution.threads {
-        None => work(),
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .map_err(|e| format!("--threads {n}: {e}"))?
-            .install(work),
-    };
+    let outcome = on_threads(execution.threads, work)?;
     progress.finish();
     let file = file
         .into_inner()

@@ -299,15 +299,9 @@ pub fn run(args: &OptimizeArgs) -> Result<String, String> {
         mode: mode.name().into(),
         t_end: args.dynamic.t_end,
     };
-    let work = || optimize(args, &problem, &variables, &setup, &verify);
-    match args.threads {
-        None => work(),
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .map_err(|e| format!("--threads {n}: {e}"))?
-            .install(work),
-    }
+    crate::batch::on_threads(args.threads, || {
+        optimize(args, &problem, &variables, &setup, &verify)
+    })?
 }
 
 fn optimize(

@@ -67,10 +67,7 @@ const RESAMPLES: usize = 2000;
 /// The statistic's 95 % interval over `values`.
 fn interval(robust: Robust, values: &[f64]) -> [f64; 2] {
     if robust == Robust::Mean {
-        let n = values.len();
-        let mean = robust.of(values);
-        let sd = (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
-        let half = crate::compare::t95(n - 1) * sd / (n as f64).sqrt();
+        let (mean, _, half) = crate::compare::mean_ci(values).unwrap_or((f64::NAN, 0.0, f64::NAN));
         return [mean - half, mean + half];
     }
     bootstrap(values.len(), |idx| {

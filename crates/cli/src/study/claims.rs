@@ -4,10 +4,9 @@
 //! agrees, else `not reproduced`.
 
 use serde::Serialize;
-use statrs::distribution::{ContinuousCDF, StudentsT};
 
 use super::file::{Expect, TestSpec};
-use crate::compare::{Paired, paired};
+use crate::compare::{Paired, mean_ci, paired};
 
 /// A verdict.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -217,11 +216,7 @@ pub fn decide(test: &TestSpec, data: &dyn Data) -> Result<Outcome, String> {
                     "{metric} of {b} / {a}: fewer than two seeds with positive values"
                 ));
             }
-            let mean = logs.iter().sum::<f64>() / n as f64;
-            let sd = (logs.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
-            let t =
-                StudentsT::new(0.0, 1.0, (n - 1) as f64).map_or(f64::NAN, |t| t.inverse_cdf(0.975));
-            let half = t * sd / (n as f64).sqrt();
+            let (mean, _, half) = mean_ci(&logs).expect("two values at least (checked)");
             let ci = [(mean - half).exp(), (mean + half).exp()];
             let ratio = mean.exp();
             let (verdict, boundary, bound) = if ci[0] >= *at_least {

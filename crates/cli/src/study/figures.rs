@@ -12,7 +12,7 @@ use spurdyn_scenario::{Edit, Scenario};
 use super::claims::Data as _;
 use super::file::{FigureKind, FigureSpec};
 use super::{Results, case_of, relative};
-use crate::compare::t95;
+use crate::compare::mean_ci;
 use crate::plot::{Curve, Figure, Panel, SIZE, Series, decimate, pale, palette, write_figure};
 use crate::plot_cmd::{PlotArgs, figure_of};
 
@@ -27,20 +27,6 @@ pub struct Written {
     pub csv: String,
     /// Numbers the figure shows that the report quotes.
     pub notes: Vec<String>,
-}
-
-/// Mean, sample standard deviation and 95 % interval half-width of the values.
-pub fn mean_ci(values: &[f64]) -> Option<(f64, f64, f64)> {
-    let n = values.len();
-    if n == 0 {
-        return None;
-    }
-    let mean = values.iter().sum::<f64>() / n as f64;
-    if n < 2 {
-        return Some((mean, 0.0, f64::NAN));
-    }
-    let sd = (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
-    Some((mean, sd, t95(n - 1) * sd / (n as f64).sqrt()))
 }
 
 /// Writes every figure of the study.

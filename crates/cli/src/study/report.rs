@@ -9,12 +9,13 @@ use std::path::Path;
 use serde::Serialize;
 
 use super::claims::{self, Data, Outcome, Verdict};
-use super::figures::{Written, mean_ci};
+use super::figures::Written;
 use super::file::{ClaimSpec, TestSpec};
 use super::{Plan, Results, Under, case_of, plan_of};
 use crate::batch::manifest::{Case, Manifest};
 use crate::batch::rows::Row;
 use crate::batch::{self, Execution};
+use crate::compare::mean_ci;
 
 /// One test's outcome.
 #[derive(Debug, Clone, Serialize)]
@@ -33,10 +34,15 @@ impl TestReport {
     }
 
     fn finding(&self) -> String {
-        match &self.outcome {
-            Ok(o) => format!("{} — {}", o.verdict.text(), o.finding),
-            Err(e) => format!("undecided — {e}"),
-        }
+        shown(&self.outcome)
+    }
+}
+
+/// A test's outcome as the report writes it: the verdict and what was found.
+fn shown(outcome: &Result<Outcome, String>) -> String {
+    match outcome {
+        Ok(o) => format!("{} — {}", o.verdict.text(), o.finding),
+        Err(e) => format!("undecided — {e}"),
     }
 }
 
@@ -419,12 +425,11 @@ fn markdown(r: &Report, plan: &Plan) -> String {
     ));
     md.push_str("## Claims\n\n| claim | the paper says | spurdyn finds | verdict | across variants | figure |\n|---|---|---|---|---|---|\n");
     for c in &r.claims {
-        let findings: Vec<String> = c.decided.tests.iter().map(TestReport::finding).collect();
         md.push_str(&format!(
             "| {} | {} | {} | **{}** | {} | [{}]({}) |\n",
             c.id,
             cell(&c.statement),
-            cell(&findings.join("; ")),
+            cell(&findings_of(&c.decided)),
             c.decided.verdict.text(),
             cell(&c.across_variants),
             c.figure.rsplit('/').next().unwrap_or(""),
@@ -611,17 +616,13 @@ pub fn verify_reference(
     let mut json = Vec::new();
     for (_, claim, test, fast) in &tests {
         let again = claims::decide(test, &reference);
-        let shown = match &again {
-            Ok(o) => format!("{} — {}", o.verdict.text(), o.finding),
-            Err(e) => format!("undecided — {e}"),
-        };
         md.push_str(&format!(
             "| {} | {} | {} — {} | {} |\n",
             claim.id,
             cell(&serde_json::to_string(test).unwrap_or_default()),
             fast.verdict.text(),
             cell(&fast.finding),
-            cell(&shown)
+            cell(&shown(&again))
         ));
         json.push(serde_json::json!({
             "claim": claim.id, "rule": test, "fast": fast, "reference": again,

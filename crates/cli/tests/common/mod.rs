@@ -12,6 +12,18 @@ pub fn spurdyn(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
+/// Runs `spurdyn` with `args`, which must succeed; its standard output.
+pub fn ok(args: &[&str]) -> String {
+    let o = spurdyn(args);
+    assert!(o.status.success(), "{args:?} failed: {}", stderr(&o));
+    stdout(&o)
+}
+
+/// A JSON file, parsed.
+pub fn json(path: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
 /// Its standard output as text.
 pub fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
