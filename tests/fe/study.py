@@ -79,16 +79,19 @@ def spurdyn_stiffness(spurdyn, pair, edits=()):
 
 
 def pem_variants(spurdyn, drive):
-    """spurdyn's figures for each foundation choice: the scenario's (where the
-    body is held), and bodies bored to half their root radius."""
+    """spurdyn's figures for each choice of where Sainsot's foundation term
+    holds the body: the scenario's (bore, rim or shaft), and bodies bored to
+    half their root radius. Both on `sainsot`, the term those choices are
+    about; the `fe` fit (the default) is checked by fe_contact.rs."""
     out = []
     for index, pair in enumerate(drive["pairs"]):
-        half = []
+        sainsot = ["mesh.foundation=sainsot"]
+        half = list(sainsot)
         for role, gear in (("pinion", "pinion_gear"), ("wheel", "wheel_gear")):
             root_mm = pair[role]["root_radius_m"] * 1e3
             half.append(f"gear{pair[gear]}.body.bore_diameter_mm={root_mm!r}")
         variants = {}
-        for name, edits in (("support", []), ("half_root", half)):
+        for name, edits in (("support", sainsot), ("half_root", half)):
             out_json = spurdyn_stiffness(spurdyn, index + 1, edits)
             variants[name] = {"summary": out_json["summary"], "path": out_json["path"]}
         out.append(variants)

@@ -22,8 +22,9 @@ from tooth import Pair
 # scenario's default PEM: the Richardson-extrapolated FE of
 # docs/fe/fe-stiffness.json (`cargo xtask fe`, after the load was turned onto
 # the flank normal), and the band the coarse level with three positions must
-# land in (it lands 0.0003 and 0.0023 from these).
-MEASURED_RATIO = {1: 0.894, 2: 0.686}
+# land in. Over the fe foundation (the default since the FE settled it); over
+# the sainsot one they were 0.894 and 0.686.
+MEASURED_RATIO = {1: 0.8655, 2: 0.9016}
 TOLERANCE = 0.005
 
 

@@ -14,8 +14,10 @@ use crate::ScenarioArgs;
 use crate::plot::{LineChart, Series, write_line_chart};
 
 /// The band around ISO 6336's c_gamma_alpha b inside which a potential-energy
-/// mean is plausible: docs/model.md ("Mesh stiffness") compares the two, and a
-/// mean outside the band is flagged as a likely input error.
+/// mean is usual for ordinary solid blanks: a mean outside it is flagged, as
+/// an input error or a body ISO's regression was not made for (the paper's
+/// 360-tooth wheel on its 20 mm shaft: 0.42 of ISO in the finite elements of
+/// docs/model.md, "Checked against finite elements").
 const SANITY_FACTOR: f64 = 1.5;
 
 /// Stiffness model selectable on the command line.
@@ -317,7 +319,7 @@ fn text(s: &Summary) -> String {
     if !(1.0 / SANITY_FACTOR..=SANITY_FACTOR).contains(&s.mean_over_iso_mesh) {
         let _ = writeln!(
             out,
-            "  warning: the mean is outside a factor {SANITY_FACTOR} of ISO 6336; check the foundation notes and the gear bodies"
+            "  warning: the mean is outside a factor {SANITY_FACTOR} of ISO 6336's, usual for ordinary solid blanks; check the gear bodies and the foundation notes (a large wheel on a small shaft is softer)"
         );
     }
     let _ = writeln!(

@@ -41,69 +41,87 @@ fn geometry_json_has_the_paper_pairs() {
     assert!(gears[3]["body"]["inertia_kg_m2"].as_f64().unwrap() > 2e-3);
 }
 
-/// The stiffness summary names every foundation argument that lies outside
-/// Sainsot's fitted range (h_fi in [1.4, 7], theta_f >= 0.012 rad), and no
-/// other: h_fi from the geometry report's root and holding radii, theta_f the
+/// The stiffness summary names every foundation argument that lies outside the
+/// chosen fit's range (sainsot: h_fi in [1.4, 7], theta_f >= 0.012 rad; fe, the
+/// default: h_fi in [1.25, 12], theta_f in [0.0083, 0.168] rad), and no other:
+/// h_fi from the geometry report's root and holding radii, theta_f the
 /// rack-generated root half-angle (pi/2 + 2 (1.25 - 0.38) tan a + 2 0.38 / cos a) / z.
 #[test]
 fn stiffness_summary_reports_each_foundation_argument_outside_its_fit() {
     let alpha = 20f64.to_radians();
     let theta_z = std::f64::consts::FRAC_PI_2 + 2.0 * 0.87 * alpha.tan() + 0.76 / alpha.cos();
-    // As built (1.29 and 8.94 are outside), and with every body bored to half its
-    // root radius (h_fi = 2, inside).
-    let bored: Vec<String> = (1..=4)
-        .map(|g| {
-            let root_mm = [1.9375, 10.9375, 3.875, 89.375][g - 1];
-            format!("gear{g}.body.bore_diameter_mm={root_mm}")
-        })
-        .collect();
-    let mut flagged = 0;
-    for sets in [vec![], bored] {
-        let set_args: Vec<&str> = sets.iter().flat_map(|s| ["--set", s.as_str()]).collect();
-        let geometry: serde_json::Value =
-            serde_json::from_str(&ok(&[&["geometry", "--json"], &set_args[..]].concat())).unwrap();
-        for pair in [1usize, 2] {
-            let number = pair.to_string();
-            let args = [&["stiffness", "--json", "--pair", &number], &set_args[..]].concat();
-            let report: serde_json::Value = serde_json::from_str(&ok(&args)).unwrap();
-            let notes = report["summary"]["foundation_notes"].as_array().unwrap();
-            let p = &geometry["pairs"][pair - 1];
-            let before = flagged;
-            for (role, number) in [("pinion", "pinion_gear"), ("wheel", "wheel_gear")] {
-                let gear = &p[role];
-                let index = p[number].as_u64().unwrap() as usize - 1;
-                let h = gear["root_radius_m"].as_f64().unwrap()
-                    / geometry["gears"][index]["foundation_inner_radius_m"]
-                        .as_f64()
-                        .unwrap();
-                let theta = theta_z / gear["teeth"].as_f64().unwrap();
-                let said = |what: &str| {
-                    notes.iter().any(|n| {
-                        let n = n.as_str().unwrap();
-                        n.starts_with(&format!("{role}: {what}"))
-                    })
-                };
-                let h_out = !(1.4..=7.0).contains(&h);
-                let theta_out = theta < 0.012;
+    // As built (pinion 1 at h_fi 1.29, wheel 4 at 8.94 and theta_f 0.0084), and
+    // with every body bored to half its root radius (h_fi 2) and to 0.9 of it
+    // (h_fi 1.11, below both fits).
+    let bored = |fraction: f64| -> Vec<String> {
+        [1.9375, 10.9375, 3.875, 89.375]
+            .iter()
+            .enumerate()
+            .map(|(g, root_radius_mm)| {
+                let bore_mm = 2.0 * fraction * root_radius_mm;
+                format!("gear{}.body.bore_diameter_mm={bore_mm}", g + 1)
+            })
+            .collect()
+    };
+    type Range = std::ops::RangeInclusive<f64>;
+    let fits: [(&str, Range, Range, usize); 2] = [
+        ("sainsot", 1.4..=7.0, 0.012..=f64::INFINITY, 3 + 1 + 5),
+        ("fe", 1.25..=12.0, 0.0083..=0.168, 4),
+    ];
+    for (fit, h_range, theta_range, expected) in fits {
+        let mut flagged = 0;
+        for bodies in [vec![], bored(0.5), bored(0.9)] {
+            let mut sets = bodies;
+            sets.push(format!("mesh.foundation={fit}"));
+            let set_args: Vec<&str> = sets.iter().flat_map(|s| ["--set", s.as_str()]).collect();
+            let geometry: serde_json::Value =
+                serde_json::from_str(&ok(&[&["geometry", "--json"], &set_args[..]].concat()))
+                    .unwrap();
+            for pair in [1usize, 2] {
+                let number = pair.to_string();
+                let args = [&["stiffness", "--json", "--pair", &number], &set_args[..]].concat();
+                let report: serde_json::Value = serde_json::from_str(&ok(&args)).unwrap();
+                let notes = report["summary"]["foundation_notes"].as_array().unwrap();
+                let p = &geometry["pairs"][pair - 1];
+                let before = flagged;
+                for (role, number) in [("pinion", "pinion_gear"), ("wheel", "wheel_gear")] {
+                    let gear = &p[role];
+                    let index = p[number].as_u64().unwrap() as usize - 1;
+                    let h = gear["root_radius_m"].as_f64().unwrap()
+                        / geometry["gears"][index]["foundation_inner_radius_m"]
+                            .as_f64()
+                            .unwrap();
+                    let theta = theta_z / gear["teeth"].as_f64().unwrap();
+                    let said = |what: &str| {
+                        notes.iter().any(|n| {
+                            let n = n.as_str().unwrap();
+                            n.starts_with(&format!("{role}: {what}"))
+                        })
+                    };
+                    let h_out = !h_range.contains(&h);
+                    let theta_out = !theta_range.contains(&theta);
+                    let at = format!("{fit}, pair {pair} {role}");
+                    assert_eq!(said("h_fi"), h_out, "{at}: h_fi {h} {notes:?}");
+                    assert_eq!(
+                        said("theta_f"),
+                        theta_out,
+                        "{at}: theta_f {theta} {notes:?}"
+                    );
+                    flagged += usize::from(h_out) + usize::from(theta_out);
+                }
+                // Nothing else is reported.
                 assert_eq!(
-                    said("h_fi"),
-                    h_out,
-                    "pair {pair} {role}: h_fi {h} {notes:?}"
+                    notes.len(),
+                    flagged - before,
+                    "{fit}, pair {pair}: {notes:?}"
                 );
-                assert_eq!(
-                    said("theta_f"),
-                    theta_out,
-                    "pair {pair} {role}: theta_f {theta} {notes:?}"
-                );
-                flagged += usize::from(h_out) + usize::from(theta_out);
             }
-            // Nothing else is reported.
-            assert_eq!(notes.len(), flagged - before, "pair {pair}: {notes:?}");
         }
+        // sainsot: as built pinion 1 and wheel 4 in h_fi and wheel 4 in
+        // theta_f, half-bored wheel 4 in theta_f, 0.9-bored all four in h_fi
+        // and wheel 4 in theta_f; fe: only the 0.9-bored bodies, in h_fi.
+        assert_eq!(flagged, expected, "{fit}");
     }
-    // The paper's pinion 1 and wheel 4 leave the fit in h_fi, wheel 4 also in
-    // theta_f, bored or not.
-    assert_eq!(flagged, 4);
 }
 
 #[test]

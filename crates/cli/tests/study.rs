@@ -357,11 +357,15 @@ at_least = 1.0
     .unwrap();
     let o = out.to_str().unwrap();
     let file = file.display().to_string();
+    // Run first without the check, then add it to the finished study.
+    ok(&["study", &file, "--out", o, "--quiet"]);
+    assert!(!out.join("verify").exists());
     let text = ok(&[
         "study",
         &file,
         "--out",
         o,
+        "--resume",
         "--verify-reference",
         "1",
         "--quiet",

@@ -524,11 +524,15 @@ mod tests {
         // pushed as it is made and dropped. The expected values are the
         // summary.json that the implementation holding every sample in
         // memory wrote for `spurdyn simulate --scenario paper-baseline
-        // --t-end 2 --integrator fast` (serde_json prints f64 exactly).
+        // --t-end 2 --integrator fast` (serde_json prints f64 exactly), on
+        // the drive of that time: Sainsot's foundation term, the default then.
         let p = std::sync::Arc::new(DriveParams::new(
             Scenario::load(
                 "paper-baseline",
-                &[spurdyn_scenario::Edit::new("run.t_end_s", 2.0)],
+                &[
+                    spurdyn_scenario::Edit::new("run.t_end_s", 2.0),
+                    spurdyn_scenario::Edit::new("mesh.foundation", "sainsot"),
+                ],
             )
             .and_then(|s| s.resolve())
             .unwrap(),

@@ -198,8 +198,10 @@ fn a_run_may_start_at_any_time() {
     // step more or less) moves with t0; that is a difference of the size of
     // the local truncation error, measured at 5e-6 of the LTE after 20 ms. A
     // start time that leaked into the equations, or a run that ignored t0,
-    // would be off by the whole signal.
-    let p = params("paper-baseline", &[]);
+    // would be off by the whole signal. Measured on the drive with Sainsot's
+    // foundation term (on the default fe one the first millisecond differs by
+    // 3.4e-5 of the LTE: another step sequence, the same mechanism).
+    let p = params("paper-baseline", &[&["mesh.foundation=\"sainsot\""]]);
     let inputs = spurdyn_model::Inputs::nominal(&p);
     let mut a = Simulation::at_equilibrium(p.clone(), IntegratorKind::Fast, 0.0, inputs);
     let mut b = Simulation::at_equilibrium(p, IntegratorKind::Fast, 0.5, inputs);

@@ -561,7 +561,7 @@ pub const KEYS: &[Key] = &[
         "choice",
         "coefficients of the PEM fillet-foundation term: sainsot (Sainsot et al. 2004, h_fi 1.4 to 7) | fe (fitted to this project's finite elements, h_fi 1.25 to 12, z 18 to 360)",
     )
-    .optional("\"sainsot\""),
+    .optional("\"fe\""),
     Key::table("motor", "The motor rotor."),
     Key::value("motor.inertia_kg_m2", "rotor inertia J0").within(POSITIVE),
     Key::table("shafts", "The three shafts: solid, round, in torsion."),

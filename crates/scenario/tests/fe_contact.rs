@@ -165,26 +165,28 @@ type Variant = (
 );
 
 #[test]
-fn fe_mesh_stiffness_supports_the_strip_contact_on_the_fe_foundation() {
+fn fe_mesh_stiffness_supports_the_fe_foundation() {
     // The cycle mean of each PEM variant (no entry smoothing, as the FE study)
     // over the Richardson-extrapolated FE mean at the paper's load. Measured,
-    // pair 1 / pair 2: default (linear, sainsot) 1.118 / 1.458; strip 0.896 /
-    // 1.203; fe foundation 1.155 / 1.109; strip on the fe foundation 0.920 /
-    // 0.955, the closest for both pairs. Each ratio is pinned to 0.005.
+    // pair 1 / pair 2: linear on sainsot 1.118 / 1.458; strip on sainsot
+    // 0.896 / 1.203; linear on fe (the default) 1.155 / 1.109; strip on fe
+    // 0.920 / 0.955, the closest for both pairs. Each ratio is pinned to 0.005.
+    // The default keeps MODEL.md's linear contact; of the variants with it,
+    // the fe foundation is the closest, which is why it is the default.
     let fe = reference();
     let variants: [Variant; 4] = [
-        ("default", &[], [1.118, 1.458]),
-        ("strip", &[("mesh.hertz", "strip")], [0.896, 1.203]),
         (
-            "fe foundation",
-            &[("mesh.foundation", "fe")],
-            [1.155, 1.109],
+            "linear on sainsot",
+            &[("mesh.foundation", "sainsot")],
+            [1.118, 1.458],
         ),
         (
-            "strip on the fe foundation",
-            &[("mesh.hertz", "strip"), ("mesh.foundation", "fe")],
-            [0.920, 0.955],
+            "strip on sainsot",
+            &[("mesh.hertz", "strip"), ("mesh.foundation", "sainsot")],
+            [0.896, 1.203],
         ),
+        ("linear on fe, the default", &[], [1.155, 1.109]),
+        ("strip on fe", &[("mesh.hertz", "strip")], [0.920, 0.955]),
     ];
     let mut worst = Vec::new();
     for (name, edits, measured) in variants {
@@ -209,8 +211,16 @@ fn fe_mesh_stiffness_supports_the_strip_contact_on_the_fe_foundation() {
         }
         worst.push((name, off));
     }
-    let closest = worst.iter().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
-    assert_eq!(closest.0, "strip on the fe foundation", "{worst:?}");
+    fn closest<'a>(of: &[(&'a str, f64)]) -> &'a str {
+        of.iter().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap().0
+    }
+    assert_eq!(closest(&worst), "strip on fe", "{worst:?}");
+    let linear: Vec<_> = worst
+        .iter()
+        .copied()
+        .filter(|(name, _)| name.starts_with("linear"))
+        .collect();
+    assert_eq!(closest(&linear), "linear on fe, the default", "{worst:?}");
 }
 
 #[test]

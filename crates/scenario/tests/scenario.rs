@@ -304,12 +304,19 @@ fn pair_stiffness_follows_the_scenario_model() {
     let pem = s.pair_stiffness(&drive, 1).unwrap();
     assert_eq!(pem.mesh.model, StiffnessModel::Pem);
     // A solid gear is held at its shaft's radius: gear 3 on the 4 mm mid shaft,
-    // h_fi = 3.875 / 2 = 1.94, inside the fit; gear 1 (root 1.94 mm on a 1.5 mm
-    // radius shaft) is below it and clamped, with a report.
+    // h_fi = 3.875 / 2 = 1.94, inside both fits; gear 1 (root 1.94 mm on a
+    // 1.5 mm radius shaft, h_fi 1.29) inside the default fe fit, below
+    // Sainsot's and clamped there, with a report.
     assert!((pem.pem.pinion.foundation.h_fi - 3.875 / 2.0).abs() < 1e-12);
     let pair1 = s.pair_stiffness(&drive, 0).unwrap();
-    assert_eq!(pair1.pem.pinion.foundation.h_fi, 1.4);
-    assert!(!pair1.pem.pinion.foundation.clamped.is_empty());
+    assert!((pair1.pem.pinion.foundation.h_fi - 1.9375 / 1.5).abs() < 1e-12);
+    assert!(pair1.pem.pinion.foundation.clamped.is_empty());
+    let sainsot = Scenario::load("paper-baseline", &[Edit::new("mesh.foundation", "sainsot")])
+        .unwrap()
+        .pair_stiffness(&drive, 0)
+        .unwrap();
+    assert_eq!(sainsot.pem.pinion.foundation.h_fi, 1.4);
+    assert!(!sainsot.pem.pinion.foundation.clamped.is_empty());
 
     let sets = |v: &str| vec![Edit::new("mesh.stiffness_model", v)];
     let constant = Scenario::load("paper-baseline", &sets("constant")).unwrap();

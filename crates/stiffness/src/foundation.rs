@@ -20,6 +20,10 @@
 //! arm; its polynomials, in `1/h_fi` and `ln(1/theta_f)`, hold only the rest,
 //! which levels off as the body deepens and grows with the logarithm of the
 //! body's scale over the root's, as the compliance of a plane under a load does.
+//! The second is the default: the finite elements of the paper's own pairs
+//! (docs/model.md, "Checked against finite elements") find Sainsot's term 48 %
+//! soft on the first pinion and 35 % short on the 360-tooth wheel, both outside
+//! its range, and the FE fit within 2 % of all four rims.
 //!
 //! A fit is only meaningful inside the domain it was made on: its arguments are
 //! held to its own range of `h_fi` and `theta_f`; outside, the argument is
@@ -123,10 +127,12 @@ const FE_POLYNOMIALS: [Coefficients; 4] = [
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum FoundationFit {
     /// Sainsot, Velex & Duverger (2004): `h_fi` in [1.4, 7], `theta_f >= 0.012`.
-    #[default]
     #[serde(rename = "sainsot")]
     Sainsot2004,
     /// This project's plane-strain finite elements: `h_fi` in [1.25, 12], z 18 to 360.
+    /// The default: it covers both of the paper's wheels, which Sainsot's fit
+    /// does not, and brings the PEM mean within 16 % of the FE for both pairs.
+    #[default]
     #[serde(rename = "fe")]
     FiniteElement,
 }
@@ -339,7 +345,6 @@ mod tests {
                 assert!((got / want - 1.0).abs() < 1e-12, "{got} against {want}");
             }
         }
-        assert_eq!(FoundationFit::default(), FoundationFit::Sainsot2004);
     }
 
     /// The FE fit's relative error of `E b delta_f / F` over the committed grid

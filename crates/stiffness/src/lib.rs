@@ -3,7 +3,9 @@
 //! - [`pem`]: single tooth-pair stiffness `k_t(s)` by the potential energy method
 //!   (Hertz, bending, shear and axial energy of both teeth, including the
 //!   straight segment between root and base circle where there is one, and the
-//!   fillet-foundation flexibility of Sainsot et al.);
+//!   fillet-foundation flexibility in Sainsot et al.'s form);
+//! - [`foundation`]: that term's coefficients, Sainsot's or (the default) a fit
+//!   to the project's finite elements;
 //! - [`contact`]: the Hertzian term, linear or the load-dependent strip;
 //! - [`iso6336`]: ISO 6336-1 method B single and mesh stiffness, the second model
 //!   and the sanity reference;

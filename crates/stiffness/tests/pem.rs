@@ -6,7 +6,8 @@ use spurdyn_geometry::{GearGeometry, Material, PairDesign, PairGeometry};
 use spurdyn_stiffness::contact::hertz_stiffness;
 use spurdyn_stiffness::quadrature::integrate;
 use spurdyn_stiffness::{
-    ConstantSection, IsoStiffness, MeshStiffness, ModulusConvention, PemOptions, PemPair,
+    ConstantSection, FoundationFit, IsoStiffness, MeshStiffness, ModulusConvention, PemOptions,
+    PemPair,
 };
 
 fn design(module_mm: f64, z1: u32, z2: u32, face_mm: f64) -> PairDesign {
@@ -246,6 +247,8 @@ fn agrees_with_an_independent_implementation() {
         convention: ModulusConvention::PlaneStress,
         pinion_inner_radius: Some(p.pinion.root_radius / 2.0),
         wheel_inner_radius: Some(p.wheel.root_radius / 2.0),
+        // The implementation was of Sainsot's published coefficients.
+        foundation: FoundationFit::Sainsot2004,
         ..Default::default()
     };
     let pem = PemPair::new(

@@ -681,6 +681,12 @@ pub fn verify_reference(
         ..manifest.clone()
     };
     let vdir = dir.join("verify");
+    // A study finished without the check and resumed with it starts the
+    // check afresh: there is nothing of it to resume yet.
+    let execution = Execution {
+        resume: execution.resume && vdir.join(crate::batch::manifest::FILE).is_file(),
+        ..execution
+    };
     let vrows = batch::run(&verify, &vdir, execution)?;
     let reference = Results::new(&plan, &vrows);
     let mut md = String::from(
