@@ -199,8 +199,8 @@ fn a_run_may_start_at_any_time() {
     // the local truncation error, measured at 5e-6 of the LTE after 20 ms. A
     // start time that leaked into the equations, or a run that ignored t0,
     // would be off by the whole signal. Measured on the drive with Sainsot's
-    // foundation term (on the default fe one the first millisecond differs by
-    // 3.4e-5 of the LTE: another step sequence, the same mechanism).
+    // foundation term; on the default fe one the first millisecond already
+    // differs by 3.4e-5 of the LTE, seven times more, not yet traced.
     let p = params("paper-baseline", &[&["mesh.foundation=\"sainsot\""]]);
     let inputs = spurdyn_model::Inputs::nominal(&p);
     let mut a = Simulation::at_equilibrium(p.clone(), IntegratorKind::Fast, 0.0, inputs);
