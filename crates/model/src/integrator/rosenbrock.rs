@@ -359,6 +359,11 @@ where
         }
         for f in &self.factorizations {
             f.check()?;
+            // An empty slot is never read before it is refactorised, so only
+            // an alteration can put numbers into it.
+            if f.h.is_none() && *f != Factorization::EMPTY {
+                return Err("an empty factorisation holds values".into());
+            }
             // W is a function of the stored Jacobian and its step (a new
             // Jacobian empties the other factorisation): one that differs
             // from that function's value was altered.
@@ -426,7 +431,9 @@ where
             self.track.stats.jacobians += 1;
             self.factorizations[self.current] =
                 Factorization::new::<N, S>(&self.jacobian, h, self.t)?;
-            self.factorizations[1 - self.current].h = None;
+            // Emptied whole, so that a restored state's empty slot can be
+            // checked to hold nothing (`check`).
+            self.factorizations[1 - self.current] = Factorization::EMPTY;
             self.track.stats.factorizations += 1;
         } else if Some(h) != self.factorizations[self.current].h {
             // The other one becomes current, refactorised unless it is for `h`.
