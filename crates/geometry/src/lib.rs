@@ -10,6 +10,7 @@
 //! only the ISO 1328 calculator, whose standard is written in mm and µm, works in
 //! those units.
 
+pub mod backlash;
 pub mod body;
 pub mod involute;
 pub mod iso1328;
@@ -18,6 +19,7 @@ pub mod material;
 pub mod mesh_map;
 pub mod pair;
 
+pub use backlash::Thinning;
 pub use body::{BodyShape, GearBody};
 pub use manufacturing::{
     GearErrors, GearPhases, Harmonic, IndexError, PairErrors, ProfileError, seeded_phases,

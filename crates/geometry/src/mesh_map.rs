@@ -6,11 +6,20 @@
 //! and a fraction `xi` in `[0, 1)` are kept apart so that the fraction stays
 //! accurate after millions of cycles: the angle is reduced by whole revolutions
 //! with a two-part 2 pi before anything is divided by the pitch.
+//!
+//! The back flanks have a map of their own from the same angle. A pinion tooth
+//! whose drive flank is at roll position `s` on the drive line of action has
+//! its back flank at `C - s` on the back line (`PairGeometry::back_roll_constant`),
+//! so the back side is the drive side run backwards: its position is
+//! `u' / pb = (C - 2 s_A) / pb - u / pb`, back slot j sits at `s_A + (xi' + j) pb`
+//! and holds pinion tooth `(j - N') mod z_p`, meeting the wheel tooth that is the
+//! drive partner of the pinion tooth after it, `(j - N' + 1 + n0) mod z_w`.
 
 use std::f64::consts::TAU;
 
 use serde::{Deserialize, Serialize};
 
+use crate::backlash::Thinning;
 use crate::pair::PairGeometry;
 
 /// At most this many slots can be active at once (contact ratio <= 3).
@@ -84,21 +93,38 @@ pub struct MeshMap {
     phase_cycles: f64,
     /// Initial wheel tooth offset n0.
     wheel_offset: u32,
+    /// The back side's phase in cycles, `(C - 2 s_A) / pb - u0 / pb`.
+    back_phase_cycles: f64,
+    /// The back flanks' roll constant C (m).
+    #[serde(rename = "back_roll_constant_m")]
+    back_roll_constant: f64,
 }
 
 impl MeshMap {
-    /// The map of `pair` with initial mesh phase `u0` (m of LOA travel) and wheel
-    /// tooth offset `n0` (taken modulo the wheel's tooth count).
-    pub fn new(pair: &PairGeometry, u0: f64, n0: u32) -> Self {
+    /// The map of `pair` with initial mesh phase `u0` (m of LOA travel), wheel
+    /// tooth offset `n0` (taken modulo the wheel's tooth count) and the teeth
+    /// thinned by `thinning` for the backlash (it places the back flanks).
+    pub fn new(pair: &PairGeometry, u0: f64, n0: u32, thinning: &Thinning) -> Self {
+        let back_roll_constant = pair.back_roll_constant(thinning.pinion);
+        let phase_cycles = u0 / pair.base_pitch;
         Self {
             teeth_pinion: pair.pinion.teeth,
             teeth_wheel: pair.wheel.teeth,
             base_pitch: pair.base_pitch,
             contact_start: pair.contact_start,
             contact_end: pair.contact_end,
-            phase_cycles: u0 / pair.base_pitch,
+            phase_cycles,
             wheel_offset: n0 % pair.wheel.teeth,
+            back_phase_cycles: (back_roll_constant - 2.0 * pair.contact_start) / pair.base_pitch
+                - phase_cycles,
+            back_roll_constant,
         }
+    }
+
+    /// The back flanks' roll constant C (m): back roll position = C - drive
+    /// roll position, tooth by tooth.
+    pub fn back_roll_constant(&self) -> f64 {
+        self.back_roll_constant
     }
 
     /// Where each gear's teeth are against its angle: tooth `n` of the pinion
@@ -123,6 +149,20 @@ impl MeshMap {
     /// sum: a model that integrates small deflections about a large rigid-body
     /// rotation passes the two parts and keeps the deflection's digits.
     pub fn position_offset(&self, reference: f64, offset: f64) -> MeshPosition {
+        self.cycles_at(reference, offset, 1.0, self.phase_cycles)
+    }
+
+    /// The back side's position at pinion angle `reference + offset` (the
+    /// two parts kept apart as in [`MeshMap::position_offset`]): it runs
+    /// backwards, a cycle per base pitch of pinion rotation.
+    pub fn back_position_offset(&self, reference: f64, offset: f64) -> MeshPosition {
+        self.cycles_at(reference, offset, -1.0, self.back_phase_cycles)
+    }
+
+    /// Cycle and fraction of `sense (reference + offset) z / 2 pi + phase`,
+    /// `sense` +1 (drive side) or -1 (back side).
+    #[inline]
+    fn cycles_at(&self, reference: f64, offset: f64, sense: f64, phase: f64) -> MeshPosition {
         let z = f64::from(self.teeth_pinion);
         // Any whole number of revolutions near the angle will do; floor(x + 1/2)
         // by truncation avoids a libm call in this hot path.
@@ -130,10 +170,11 @@ impl MeshMap {
         // reference - revolutions * 2 pi, with 2 pi carried to ~32 digits; the fma
         // forms the large product and difference with a single rounding.
         let remainder = (-revolutions).mul_add(TAU_LO, (-revolutions).mul_add(TAU, reference));
-        let cycles_in_revolution = (remainder + offset) * z / TAU + self.phase_cycles;
+        let cycles_in_revolution = sense * (remainder + offset) * z / TAU + phase;
         let whole = floor(cycles_in_revolution);
         let mut fraction = cycles_in_revolution - whole;
-        let mut cycle = revolutions as i64 * i64::from(self.teeth_pinion) + whole as i64;
+        let turns = sense as i64 * revolutions as i64;
+        let mut cycle = turns * i64::from(self.teeth_pinion) + whole as i64;
         // `x - floor(x)` can round up to exactly 1 for tiny negative x.
         if fraction >= 1.0 {
             fraction = 0.0;
@@ -145,8 +186,19 @@ impl MeshMap {
     /// The slots in contact at `pos`: slot k sits at `s_A + (xi + k) pb` and is
     /// active while that is at most `s_E`.
     pub fn slots(&self, pos: MeshPosition) -> ActiveSlots {
+        self.active(pos, self.teeth(pos))
+    }
+
+    /// The back slots in contact at back position `pos` (of
+    /// [`MeshMap::back_position_offset`]): back slot j sits at `s_A + (xi' + j)
+    /// pb` on the back line, active while that is at most `s_E`.
+    pub fn back_slots(&self, pos: MeshPosition) -> ActiveSlots {
+        self.active(pos, self.back_teeth(pos))
+    }
+
+    /// The slots on the path of contact at `pos` holding `teeth`.
+    fn active(&self, pos: MeshPosition, teeth: [(u32, u32); MAX_SLOTS]) -> ActiveSlots {
         let mut out = ActiveSlots::default();
-        let teeth = self.teeth(pos);
         for (k, (pinion, wheel)) in teeth.into_iter().enumerate() {
             let s = self.contact_start + (pos.fraction + k as f64) * self.base_pitch;
             if s > self.contact_end {
@@ -184,6 +236,31 @@ impl MeshMap {
                 self.teeth_wheel - 1
             } else {
                 wheel - 1
+            };
+        }
+        out
+    }
+
+    /// The pinion and wheel tooth of every back slot j < `MAX_SLOTS` at back
+    /// position `pos`, active or not: `((j - N') mod z_p, (j - N' + 1 + n0) mod
+    /// z_w)`, one more per slot.
+    #[inline]
+    pub fn back_teeth(&self, pos: MeshPosition) -> [(u32, u32); MAX_SLOTS] {
+        let mut pinion = (-pos.cycle).rem_euclid(i64::from(self.teeth_pinion)) as u32;
+        let mut wheel = (1 - pos.cycle + i64::from(self.wheel_offset))
+            .rem_euclid(i64::from(self.teeth_wheel)) as u32;
+        let mut out = [(0, 0); MAX_SLOTS];
+        for slot in &mut out {
+            *slot = (pinion, wheel);
+            pinion = if pinion + 1 == self.teeth_pinion {
+                0
+            } else {
+                pinion + 1
+            };
+            wheel = if wheel + 1 == self.teeth_wheel {
+                0
+            } else {
+                wheel + 1
             };
         }
         out

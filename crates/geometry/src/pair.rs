@@ -364,4 +364,36 @@ impl PairGeometry {
     pub fn wheel_roll(&self, s: f64) -> f64 {
         self.loa_length - s
     }
+
+    /// A gear's full (rack-generated) tooth thickness projected on the line of
+    /// action at the operating centre distance: its circular thickness on the
+    /// working pitch circle times `cos(alpha')`, which is
+    /// `t cos(alpha) + 2 rb (inv(alpha) - inv(alpha'))` with `t = pi m / 2 +
+    /// 2 x m tan(alpha)` on the reference circle.
+    fn normal_thickness(&self, gear: &GearGeometry) -> f64 {
+        let alpha = self.design.pressure_angle;
+        let m = self.design.module;
+        let reference = PI * m / 2.0 + 2.0 * gear.profile_shift * m * alpha.tan();
+        reference * alpha.cos()
+            + 2.0 * gear.base_radius * (inv(alpha) - inv(self.working_pressure_angle))
+    }
+
+    /// The free play along the line of action of full-thickness teeth at the
+    /// operating centre distance (m): a base pitch less both teeth's normal
+    /// thickness. Zero at the distance the profile shifts imply; a wider
+    /// distance adds `2 da sin(alpha')` to first order.
+    pub fn full_thickness_free_play(&self) -> f64 {
+        self.base_pitch - self.normal_thickness(&self.pinion) - self.normal_thickness(&self.wheel)
+    }
+
+    /// The constant `C` of the back flanks: a pinion tooth whose drive flank
+    /// meets the drive line of action at roll position `s` meets the back line
+    /// with its back flank at `C - s` (both roll positions fall as the other
+    /// rises, at `rb_p` per radian). `C = 2 s_P + t'_p cos(alpha')`, the pitch
+    /// point's roll position twice plus the pinion's tooth thickness along the
+    /// line, i.e. `t_p cos(alpha) + 2 rb_p (inv(alpha) + alpha')` less the
+    /// pinion's normal thinning `pinion_thinning` (m).
+    pub fn back_roll_constant(&self, pinion_thinning: f64) -> f64 {
+        2.0 * self.pitch_point + self.normal_thickness(&self.pinion) - pinion_thinning
+    }
 }

@@ -4,7 +4,7 @@ mod common;
 
 use common::{pair1, pair2};
 use spurdyn_geometry::{
-    GearErrors, Harmonic, IndexError, MeshMap, PairErrors, ProfileError, seeded_phases,
+    GearErrors, Harmonic, IndexError, MeshMap, PairErrors, ProfileError, Thinning, seeded_phases,
 };
 use std::f64::consts::TAU;
 
@@ -17,16 +17,36 @@ fn profile_error_ends() {
         cycles: 1.0,
         phase: 0.7,
     };
-    let gear = GearErrors::new(&pair.pinion, pe, IndexError::default()).unwrap();
+    let gear = GearErrors::new(&pair.pinion, pe, ProfileError::NONE, IndexError::default()).unwrap();
     let (s0, sf) = (pair.pinion.active_start, pair.pinion.active_end);
-    // At s0 the slope term vanishes; at sf it is the full fHa.
-    assert!((gear.profile_at(s0) - 3e-6 * 0.7f64.sin()).abs() < 1e-18);
-    assert!((gear.profile_at(sf) - (8e-6 + 3e-6 * (TAU + 0.7f64).sin())).abs() < 1e-18);
-    // Midway, with fr = 1, the sine is at phase pi + phi.
+    // The slope is centred: -fHa/2 at s0, +fHa/2 at sf.
+    assert!((gear.profile_at(s0) - (-4e-6 + 3e-6 * 0.7f64.sin())).abs() < 1e-18);
+    assert!((gear.profile_at(sf) - (4e-6 + 3e-6 * (TAU + 0.7f64).sin())).abs() < 1e-18);
+    // Midway the slope term vanishes and, with fr = 1, the sine is at phase pi + phi.
     let mid = 0.5 * (s0 + sf);
-    assert!(
-        (gear.profile_at(mid) - (4e-6 + 3e-6 * (std::f64::consts::PI + 0.7).sin())).abs() < 1e-18
-    );
+    assert!((gear.profile_at(mid) - 3e-6 * (std::f64::consts::PI + 0.7).sin()).abs() < 1e-18);
+    // The back flank here is perfect: each flank has its own error.
+    assert_eq!(gear.back_profile_at(s0), 0.0);
+    assert_eq!(gear.back_profile_at(mid), 0.0);
+}
+
+#[test]
+fn a_centred_slope_averages_to_zero_over_the_active_profile() {
+    // The mean of fHa (t - 1/2) over t in [0, 1] is 0 (midpoint rule, exact for a line).
+    let pair = pair1();
+    let pe = ProfileError {
+        slope: 8e-6,
+        ..ProfileError::NONE
+    };
+    let gear = GearErrors::new(&pair.pinion, ProfileError::NONE, pe, IndexError::default()).unwrap();
+    let (s0, sf) = (pair.pinion.active_start, pair.pinion.active_end);
+    let n = 1000;
+    let mean = (0..n)
+        .map(|i| gear.back_profile_at(s0 + (i as f64 + 0.5) / n as f64 * (sf - s0)))
+        .sum::<f64>()
+        / n as f64;
+    assert!(mean.abs() < 1e-20, "{mean}");
+    assert_eq!(gear.profile_at(s0), 0.0);
 }
 
 #[test]
@@ -38,8 +58,8 @@ fn index_error_is_a_staircase_with_z_levels_and_zero_mean() {
             phase: 1.1,
         }],
     };
-    let gear = GearErrors::new(&pair.pinion, ProfileError::NONE, ie).unwrap();
-    let map = MeshMap::new(&pair, 0.0, 0);
+    let gear = GearErrors::new(&pair.pinion, ProfileError::NONE, ProfileError::NONE, ie).unwrap();
+    let map = MeshMap::new(&pair, 0.0, 0, &Thinning::NONE);
     // Over one pinion revolution, the slot-0 tooth's index error is constant within
     // a base pitch and takes 18 distinct levels.
     let per_pitch = 40;
@@ -94,12 +114,16 @@ fn composite_slot_error_is_the_sum_of_four_parts() {
             phase: 0.9,
         }],
     };
+    let back = |slope| ProfileError {
+        phase: 2.1,
+        ..pe(slope)
+    };
     let errors = PairErrors {
-        pinion: GearErrors::new(&pair.pinion, pe(8e-6), ie(16e-6)).unwrap(),
-        wheel: GearErrors::new(&pair.wheel, pe(5e-6), ie(20e-6)).unwrap(),
+        pinion: GearErrors::new(&pair.pinion, pe(8e-6), back(-3e-6), ie(16e-6)).unwrap(),
+        wheel: GearErrors::new(&pair.wheel, pe(5e-6), back(6e-6), ie(20e-6)).unwrap(),
         loa_length: pair.loa_length,
     };
-    let map = MeshMap::new(&pair, 0.0, 3);
+    let map = MeshMap::new(&pair, 0.0, 3, &Thinning::NONE);
     for theta in [0.0, 0.1, 1.7, -2.2] {
         for slot in map.slots(map.position(theta)).iter() {
             let by_parts = errors.pinion.profile_at(slot.position)
@@ -107,6 +131,16 @@ fn composite_slot_error_is_the_sum_of_four_parts() {
                 + ie(16e-6).at(slot.pinion_tooth, 18)
                 + ie(20e-6).at(slot.wheel_tooth, 90);
             assert!((errors.slot_error(slot) - by_parts).abs() < 1e-20);
+        }
+        // A back slot sees the back flanks' profile errors and the index
+        // errors with the opposite sign.
+        let back_pos = map.back_position_offset(theta, 0.0);
+        for slot in map.back_slots(back_pos).iter() {
+            let by_parts = errors.pinion.back_profile_at(slot.position)
+                + errors.wheel.back_profile_at(pair.loa_length - slot.position)
+                - ie(16e-6).at(slot.pinion_tooth, 18)
+                - ie(20e-6).at(slot.wheel_tooth, 90);
+            assert!((errors.back_slot_error(slot) - by_parts).abs() < 1e-20);
         }
     }
     // The wheel's profile is traversed tip to root while the pinion goes root to
@@ -155,6 +189,12 @@ fn phases_differ_between_seeds_and_gears_and_are_stable_under_more_harmonics() {
     let more = seeded_phases(7, 2, 3);
     assert_eq!(more.profile, base.profile);
     assert_eq!(more.index[0], base.index[0]);
+    // The back flanks draw from a stream of their own: another phase, not
+    // moved by the index harmonics, different per gear.
+    assert_ne!(base.back_profile, base.profile);
+    assert_eq!(more.back_profile, base.back_profile);
+    assert_ne!(base.back_profile, seeded_phases(7, 3, 1).back_profile);
+    assert!((0.0..TAU).contains(&base.back_profile));
 }
 
 #[test]
@@ -180,14 +220,18 @@ fn invalid_errors_are_rejected_by_name() {
         form: -1e-6,
         ..ProfileError::NONE
     };
-    let err = GearErrors::new(&pair.pinion, bad, IndexError::default()).unwrap_err();
+    let err = GearErrors::new(&pair.pinion, bad, ProfileError::NONE, IndexError::default())
+        .unwrap_err();
     assert!(err.to_string().contains("profile_form"), "{err}");
+    let err = GearErrors::new(&pair.pinion, ProfileError::NONE, bad, IndexError::default())
+        .unwrap_err();
+    assert!(err.to_string().contains("back_profile_form"), "{err}");
     let bad = IndexError {
         harmonics: vec![Harmonic {
             amplitude: f64::NAN,
             phase: 0.0,
         }],
     };
-    let err = GearErrors::new(&pair.pinion, ProfileError::NONE, bad).unwrap_err();
+    let err = GearErrors::new(&pair.pinion, ProfileError::NONE, ProfileError::NONE, bad).unwrap_err();
     assert!(err.to_string().contains("index_amplitude"), "{err}");
 }

@@ -3,11 +3,11 @@
 mod common;
 
 use common::{pair1, pair2};
-use spurdyn_geometry::{MeshMap, MeshPosition, PairGeometry};
+use spurdyn_geometry::{MeshMap, MeshPosition, PairGeometry, Thinning};
 use std::f64::consts::TAU;
 
 fn sweep(pair: &PairGeometry, samples: usize) -> impl Iterator<Item = (f64, usize)> + '_ {
-    let map = MeshMap::new(pair, 0.0, 0);
+    let map = MeshMap::new(pair, 0.0, 0, &Thinning::NONE);
     (0..samples).map(move |i| {
         let fraction = (i as f64 + 0.5) / samples as f64;
         (
@@ -36,7 +36,7 @@ fn one_or_two_slots_and_double_contact_fraction_is_eps_minus_one() {
 #[test]
 fn slots_sit_a_base_pitch_apart_starting_at_contact_start() {
     let pair = pair1();
-    let map = MeshMap::new(&pair, 0.0, 0);
+    let map = MeshMap::new(&pair, 0.0, 0, &Thinning::NONE);
     let slots = map.slots(MeshPosition {
         cycle: 3,
         fraction: 0.0,
@@ -49,7 +49,7 @@ fn slots_sit_a_base_pitch_apart_starting_at_contact_start() {
 #[test]
 fn tooth_numbers_advance_by_one_per_base_pitch() {
     let pair = pair1();
-    let map = MeshMap::new(&pair, 0.0, 5);
+    let map = MeshMap::new(&pair, 0.0, 5, &Thinning::NONE);
     let step = TAU / 18.0; // one base pitch of pinion rotation
     let start = 0.3 * step;
     let first = map.position(start);
@@ -72,7 +72,7 @@ fn tooth_numbers_advance_by_one_per_base_pitch() {
 #[test]
 fn one_pinion_revolution_brings_every_tooth_once() {
     let pair = pair2();
-    let map = MeshMap::new(&pair, 0.0, 0);
+    let map = MeshMap::new(&pair, 0.0, 0, &Thinning::NONE);
     let mut seen = [false; 18];
     let samples = 18 * 50;
     for i in 0..samples {
@@ -85,7 +85,7 @@ fn one_pinion_revolution_brings_every_tooth_once() {
 #[test]
 fn reversal_mirrors_the_mesh_cycle() {
     // u -> -u maps floor(u/pb) to -floor(u/pb) - 1 and the fraction to 1 - xi.
-    let map = MeshMap::new(&pair2(), 0.0, 0);
+    let map = MeshMap::new(&pair2(), 0.0, 0, &Thinning::NONE);
     for theta in [0.013, 0.5, 2.0, 77.7, 1234.5] {
         let forward = map.position(theta);
         let backward = map.position(-theta);
@@ -100,7 +100,7 @@ fn reversal_mirrors_the_mesh_cycle() {
 #[test]
 fn forward_and_backward_sweeps_see_the_same_slots() {
     let pair = pair1();
-    let map = MeshMap::new(&pair, 1.3e-4, 11);
+    let map = MeshMap::new(&pair, 1.3e-4, 11, &Thinning::NONE);
     let angles: Vec<f64> = (0..2000).map(|i| -3.0 + 6.0 * i as f64 / 1999.0).collect();
     let forward: Vec<_> = angles.iter().map(|&t| map.slots(map.position(t))).collect();
     let backward: Vec<_> = angles
@@ -130,7 +130,7 @@ fn cycles_double_double(theta: f64, z: f64) -> (f64, f64) {
 #[test]
 fn fraction_keeps_its_digits_at_a_million_radians() {
     let pair = pair1();
-    let map = MeshMap::new(&pair, 0.0, 0);
+    let map = MeshMap::new(&pair, 0.0, 0, &Thinning::NONE);
     for theta in [1e6, 1e6 + 0.123_456_789, -1e6 - 0.5, 3.7e6] {
         let pos = map.position(theta);
         let (hi, lo) = cycles_double_double(theta, 18.0);
@@ -150,7 +150,7 @@ fn fraction_keeps_its_digits_at_a_million_radians() {
 fn small_offsets_on_a_large_reference_are_resolved() {
     // A deflection of 1e-12 rad on top of 1e6 rad of rotation moves the fraction by
     // 1e-12 z / 2 pi; summing first would round it away (ulp(1e6) = 1.2e-10).
-    let map = MeshMap::new(&pair1(), 0.0, 0);
+    let map = MeshMap::new(&pair1(), 0.0, 0, &Thinning::NONE);
     let base = map.position_offset(1e6, 0.0);
     let moved = map.position_offset(1e6, 1e-12);
     let expected = 1e-12 * 18.0 / TAU;
@@ -161,7 +161,7 @@ fn small_offsets_on_a_large_reference_are_resolved() {
 #[test]
 fn initial_phase_shifts_the_cycle() {
     let pair = pair1();
-    let shifted = MeshMap::new(&pair, 0.25 * pair.base_pitch, 0);
+    let shifted = MeshMap::new(&pair, 0.25 * pair.base_pitch, 0, &Thinning::NONE);
     let pos = shifted.position(0.0);
     assert_eq!(pos.cycle, 0);
     assert!((pos.fraction - 0.25).abs() < 1e-15);
@@ -177,7 +177,7 @@ fn tooth_angle_offsets_place_the_teeth_in_mesh() {
         (pair1(), 2.3e-4, 7),
         (pair2(), -1.1e-3, 301),
     ] {
-        let map = MeshMap::new(&pair, u0, n0);
+        let map = MeshMap::new(&pair, u0, n0, &Thinning::NONE);
         let [c_p, c_w] = map.tooth_angle_offsets();
         let (z_p, z_w) = (f64::from(pair.pinion.teeth), f64::from(pair.wheel.teeth));
         for k in 0..500 {
@@ -197,7 +197,7 @@ fn tooth_angle_offsets_place_the_teeth_in_mesh() {
 #[test]
 fn teeth_of_every_slot_are_the_cycle_minus_the_slot_modulo_the_tooth_counts() {
     let pair = pair2();
-    let map = MeshMap::new(&pair, 0.0, 7);
+    let map = MeshMap::new(&pair, 0.0, 7, &Thinning::NONE);
     for cycle in (-1000..1000).chain([i64::MIN / 4, i64::MAX / 4]) {
         let teeth = map.teeth(MeshPosition {
             cycle,

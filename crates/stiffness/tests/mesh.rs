@@ -1,6 +1,6 @@
 //! The tabulated mesh stiffness: lookup accuracy, slot structure, models.
 
-use spurdyn_geometry::{Material, MeshMap, MeshPosition, PairDesign, PairGeometry};
+use spurdyn_geometry::{Material, MeshMap, MeshPosition, PairDesign, PairGeometry, Thinning};
 use spurdyn_stiffness::{MeshStiffness, PemOptions, PemPair, StiffnessError};
 
 fn paper_pair(index: usize) -> PairGeometry {
@@ -63,7 +63,7 @@ fn mesh_value_is_the_sum_of_its_smoothed_slots() {
     let p = paper_pair(0);
     let model = pem(&p);
     let mesh = MeshStiffness::pem(&p, &model, 0.01).unwrap();
-    let map = MeshMap::new(&p, 0.0, 0);
+    let map = MeshMap::new(&p, 0.0, 0, &Thinning::NONE);
     let ramp = 0.01 * p.base_pitch;
     for fraction in positions(500) {
         let value = mesh.at(fraction);
@@ -157,7 +157,7 @@ fn one_lookup_with_a_companion_gives_the_bits_of_two_separate_lookups() {
             for fraction in positions(2000) {
                 let (value, values) = mesh.at_with(fraction, &companion);
                 assert_eq!(value, mesh.at(fraction));
-                let slots = MeshMap::new(&p, 0.0, 0).slots(MeshPosition { cycle: 3, fraction });
+                let slots = MeshMap::new(&p, 0.0, 0).slots(MeshPosition { cycle: 3, fraction }, &Thinning::NONE);
                 for (k, slot) in slots.iter().enumerate() {
                     assert_eq!(values[k].to_bits(), companion.at(slot.position).to_bits());
                 }
