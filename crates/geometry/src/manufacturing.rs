@@ -165,7 +165,15 @@ impl GearErrors {
         index: IndexError,
     ) -> Result<Self, GeometryError> {
         for (p, names) in [
-            (&profile, ["profile_slope", "profile_form", "profile_cycles", "profile_phase"]),
+            (
+                &profile,
+                [
+                    "profile_slope",
+                    "profile_form",
+                    "profile_cycles",
+                    "profile_phase",
+                ],
+            ),
             (
                 &back_profile,
                 [

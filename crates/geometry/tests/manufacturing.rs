@@ -17,7 +17,8 @@ fn profile_error_ends() {
         cycles: 1.0,
         phase: 0.7,
     };
-    let gear = GearErrors::new(&pair.pinion, pe, ProfileError::NONE, IndexError::default()).unwrap();
+    let gear =
+        GearErrors::new(&pair.pinion, pe, ProfileError::NONE, IndexError::default()).unwrap();
     let (s0, sf) = (pair.pinion.active_start, pair.pinion.active_end);
     // The slope is centred: -fHa/2 at s0, +fHa/2 at sf.
     assert!((gear.profile_at(s0) - (-4e-6 + 3e-6 * 0.7f64.sin())).abs() < 1e-18);
@@ -38,7 +39,8 @@ fn a_centred_slope_averages_to_zero_over_the_active_profile() {
         slope: 8e-6,
         ..ProfileError::NONE
     };
-    let gear = GearErrors::new(&pair.pinion, ProfileError::NONE, pe, IndexError::default()).unwrap();
+    let gear =
+        GearErrors::new(&pair.pinion, ProfileError::NONE, pe, IndexError::default()).unwrap();
     let (s0, sf) = (pair.pinion.active_start, pair.pinion.active_end);
     let n = 1000;
     let mean = (0..n)
@@ -137,7 +139,9 @@ fn composite_slot_error_is_the_sum_of_four_parts() {
         let back_pos = map.back_position_offset(theta, 0.0);
         for slot in map.back_slots(back_pos).iter() {
             let by_parts = errors.pinion.back_profile_at(slot.position)
-                + errors.wheel.back_profile_at(pair.loa_length - slot.position)
+                + errors
+                    .wheel
+                    .back_profile_at(pair.loa_length - slot.position)
                 - ie(16e-6).at(slot.pinion_tooth, 18)
                 - ie(20e-6).at(slot.wheel_tooth, 90);
             assert!((errors.back_slot_error(slot) - by_parts).abs() < 1e-20);
@@ -220,11 +224,11 @@ fn invalid_errors_are_rejected_by_name() {
         form: -1e-6,
         ..ProfileError::NONE
     };
-    let err = GearErrors::new(&pair.pinion, bad, ProfileError::NONE, IndexError::default())
-        .unwrap_err();
+    let err =
+        GearErrors::new(&pair.pinion, bad, ProfileError::NONE, IndexError::default()).unwrap_err();
     assert!(err.to_string().contains("profile_form"), "{err}");
-    let err = GearErrors::new(&pair.pinion, ProfileError::NONE, bad, IndexError::default())
-        .unwrap_err();
+    let err =
+        GearErrors::new(&pair.pinion, ProfileError::NONE, bad, IndexError::default()).unwrap_err();
     assert!(err.to_string().contains("back_profile_form"), "{err}");
     let bad = IndexError {
         harmonics: vec![Harmonic {
@@ -232,6 +236,7 @@ fn invalid_errors_are_rejected_by_name() {
             phase: 0.0,
         }],
     };
-    let err = GearErrors::new(&pair.pinion, ProfileError::NONE, ProfileError::NONE, bad).unwrap_err();
+    let err =
+        GearErrors::new(&pair.pinion, ProfileError::NONE, ProfileError::NONE, bad).unwrap_err();
     assert!(err.to_string().contains("index_amplitude"), "{err}");
 }

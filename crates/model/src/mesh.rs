@@ -1,14 +1,24 @@
 //! One mesh of the drive: where it is in its cycle, how stiff it is, what error
-//! each tooth pair brings, and the force law with backlash.
+//! each tooth pair brings, and the force law with backlash, on both sides.
 //!
-//! The force law (per pair, the default): every active slot k is its own contact
-//! with clearance `c_k = delta - e_k`; a slot presses when `|c_k| > beta`. The spring
-//! part is `F_k = sum k_k f(c_k)` with `f(c) = c - beta` on the drive flank and
-//! `c + beta` on the back flank; the damping part is `F_d = 2 zeta sqrt(K_c m_e)
-//! delta'` over the stiffness `K_c` of the slots in contact. Damping never exceeds
-//! the spring part and the contact never pulls, so the force is continuous at
-//! contact onset. The weighted formulation replaces the slots by one spring of
-//! stiffness `k(u)` and stiffness-weighted error.
+//! A pair meshes on two sides. The drive flanks touch along the drive line of
+//! action n, the back flanks (after a torque reversal, or when the errors leave
+//! no free play) along the back line n', the mirror of n about the line of
+//! centres. Each side has its own approach (`delta` along n, `delta'` along n'),
+//! its own slots (the back map of [`MeshMap`]) and its own errors: the drive
+//! slots' `e_k` (drive-flank profile errors plus index errors), the back slots'
+//! `e'_j` (back-flank profile errors minus index errors).
+//!
+//! The force law (per pair, the default): drive slot k presses when `c_k = delta
+//! - e_k > beta`, back slot j when `c'_j = delta' + e'_j < -beta`. Per side, the
+//! spring part is the sum of `k (c - beta)` (drive, >= 0) or `k (c' + beta)`
+//! (back, <= 0) over its slots in contact, the damping part `2 zeta sqrt(K_c m_e)`
+//! times that side's approach rate over the stiffness `K_c` of its slots in
+//! contact. Damping never exceeds the spring part and the contact never pulls,
+//! so the force is continuous at contact onset. The weighted formulation
+//! replaces each side's slots by one spring of stiffness `k(u)` and
+//! stiffness-weighted error. The back side is the drive side's law applied to
+//! `-delta'` and `e'`, its force negated: one law, written once.
 
 use serde::Serialize;
 use spurdyn_geometry::mesh_map::MAX_SLOTS;
@@ -18,37 +28,75 @@ use spurdyn_scenario::resolved::{ContactModel, ErrorsShown};
 use spurdyn_stiffness::damping::equivalent_mass;
 use spurdyn_stiffness::{Companion, MeshStiffness};
 
+/// A quantity of each side of a mesh.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, serde::Deserialize)]
+pub struct Sides<T> {
+    /// The drive flanks (the pinion's leading faces), along n.
+    pub drive: T,
+    /// The back flanks, along n'.
+    pub back: T,
+}
+
 /// The mesh force and what went into it.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct MeshForce {
-    /// Force along the line of action (N): > 0 drive flank, < 0 back flank.
+    /// Net force on the wheel's rotation, `F + F'` (N): > 0 drive flank,
+    /// < 0 back flank.
     pub force: f64,
-    /// Total mesh stiffness k(u) (N/m).
+    /// Each side's force (N): the drive force `F >= 0` along n, the back
+    /// force `F' <= 0` along n'.
+    pub sides: Sides<f64>,
+    /// Total mesh stiffness k(u) of the drive side (N/m).
     pub stiffness: f64,
-    /// Stiffness-weighted composite error e(u) (m).
+    /// Stiffness-weighted composite error e(u) of the drive side (m).
     pub error: f64,
+    /// While both sides press at once (the pair binds): the overlap the two
+    /// contacts take up elastically, the deepest drive slot's compression
+    /// plus the deepest back slot's (m); 0 otherwise.
+    pub interference: f64,
+}
+
+impl MeshForce {
+    /// The internal force of a binding pair, `min(F, -F')` (N): what the two
+    /// sides press against each other beyond what the pair transmits; 0
+    /// unless both sides carry.
+    pub fn binding_force(&self) -> f64 {
+        self.sides.drive.min(-self.sides.back).max(0.0)
+    }
 }
 
 /// What the right-hand side's branch depends on: which stretch of the mesh
-/// cycle (between ramp ends) and which slots press on which flank. The
+/// cycle (between ramp ends) each side is on and which slots press. The
 /// integrator ends a step wherever this changes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, serde::Deserialize)]
 pub struct Branch {
-    /// Cycle times the number of breakpoints plus the stretch inside the cycle.
+    /// Drive side: cycle times the number of breakpoints plus the stretch
+    /// inside the cycle.
     pub stretch: i64,
-    /// Two bits per slot: 0 free, 1 drive, 2 back.
+    /// The same of the back side, on its own (backwards-running) cycle, while
+    /// a back slot presses; [`Branch::FREE`] otherwise. A back slot crossing a
+    /// ramp end moves no force while none presses, so it ends no step: a drive
+    /// that never touches its back flanks is stepped as if it had none.
+    pub back_stretch: i64,
+    /// One bit per slot in contact: drive slots in bits 0-3, back slots in
+    /// bits 4-7.
     pub contacts: u8,
 }
 
+/// The bits of [`Branch::contacts`] that hold the drive slots.
+const DRIVE_BITS: u8 = 0x0F;
+
 impl Branch {
+    /// The back stretch of a branch on which no back slot presses.
+    pub const FREE: i64 = i64::MIN;
+
     /// The mesh's contact on this branch: 1 drive flank, 0 separated, -1 back
-    /// flank, and 2 for tooth pairs pressing on both flanks at once (errors
-    /// beyond the backlash), when the net force's sign may change without any
-    /// contact changing.
+    /// flank, and 2 for slots of both sides pressing at once (the pair
+    /// binds), when the net force's sign may change without any contact
+    /// changing.
     pub fn contact(&self) -> i8 {
-        const DRIVE: u8 = 0b0101_0101;
-        let drive = self.contacts & DRIVE != 0;
-        let back = self.contacts & (DRIVE << 1) != 0;
+        let drive = self.contacts & DRIVE_BITS != 0;
+        let back = self.contacts & !DRIVE_BITS != 0;
         match (drive, back) {
             (false, false) => 0,
             (true, false) => 1,
@@ -62,9 +110,10 @@ impl Branch {
 /// slot 0 first, and the number of slots on the path of contact.
 type SlotValues = ([f64; MAX_SLOTS], [f64; MAX_SLOTS], usize);
 
-/// The spring part of the force law at one point.
+/// The spring part of one side's law at one point, in the drive side's
+/// sense (compression and force >= 0).
 struct Spring {
-    /// Spring force (N).
+    /// Spring force (N), >= 0.
     force: f64,
     /// Stiffness of the slots pressing (per pair) or of the mesh when it presses
     /// (weighted), N/m.
@@ -73,25 +122,35 @@ struct Spring {
     total: f64,
     /// Stiffness-weighted error (m).
     error: f64,
+    /// The deepest compression beyond the backlash (m), 0 when none presses.
+    deepest: f64,
+    /// One bit per slot pressing.
+    pressing: u8,
+    /// Elastic energy stored, `sum k c^2 / 2` (J).
+    energy: f64,
 }
 
 /// A mesh of the drive, resolved.
 #[derive(Debug, Clone, Serialize)]
 pub struct MeshModel {
-    /// Mesh position map (with u0, n0).
-    #[serde(skip)]
+    /// Mesh position maps of both sides (with u0, n0 and the back flanks'
+    /// roll constant).
     pub map: MeshMap,
-    /// Stiffness over the cycle.
+    /// Stiffness over the cycle (the same tooth-pair stiffness on both sides:
+    /// the teeth are symmetric).
     #[serde(skip)]
     pub stiffness: MeshStiffness,
     /// Cycle-mean stiffness (N/m).
     #[serde(rename = "mean_stiffness_n_per_m")]
     pub mean_stiffness: f64,
-    /// Pinion + wheel profile error as a function of the LOA position, a
-    /// companion of the stiffness table (read with its stencils where the two
-    /// grids coincide).
+    /// Pinion + wheel drive-flank profile error as a function of the LOA
+    /// position, a companion of the stiffness table (read with its stencils
+    /// where the two grids coincide).
     #[serde(skip)]
     profile: Companion,
+    /// The same of the back flanks, along the back line.
+    #[serde(skip)]
+    back_profile: Companion,
     /// Index error by pinion tooth (m).
     #[serde(skip)]
     index_pinion: Vec<f64>,
@@ -108,9 +167,14 @@ pub struct MeshModel {
     pub damping_ratio: f64,
     /// Contact formulation.
     pub contact: ContactModel,
-    /// Cycle fractions where a slot crosses a ramp end, ascending in [0, 1).
+    /// Cycle fractions where a slot crosses a ramp end, ascending in [0, 1)
+    /// (on either side's own cycle).
     #[serde(rename = "breakpoint_fractions")]
     pub breakpoints: Vec<f64>,
+    /// The back line of action in the gear's (x, y) frame, `n' = (sin 2 alpha',
+    /// cos 2 alpha')`; the drive line is y.
+    #[serde(rename = "back_line_xy")]
+    pub back_line: [f64; 2],
 }
 
 impl MeshModel {
@@ -130,18 +194,14 @@ impl MeshModel {
         let errors = geometry.pair_errors(index);
         let loa = pair.loa_length;
         let (pe_p, pe_w) = (pinion_shown.profile, wheel_shown.profile);
+        let shown_or_zero = |shown: bool, value: f64| if shown { value } else { 0.0 };
         let profile = stiffness.companion(|s| {
-            let p = if pe_p {
-                errors.pinion.profile_at(s)
-            } else {
-                0.0
-            };
-            let w = if pe_w {
-                errors.wheel.profile_at(loa - s)
-            } else {
-                0.0
-            };
-            p + w
+            shown_or_zero(pe_p, errors.pinion.profile_at(s))
+                + shown_or_zero(pe_w, errors.wheel.profile_at(loa - s))
+        });
+        let back_profile = stiffness.companion(|s| {
+            shown_or_zero(pe_p, errors.pinion.back_profile_at(s))
+                + shown_or_zero(pe_w, errors.wheel.back_profile_at(loa - s))
         });
         let index_table = |enabled: bool, table: &[f64]| {
             if enabled {
@@ -162,11 +222,13 @@ impl MeshModel {
         .collect();
         breakpoints.sort_by(f64::total_cmp);
         breakpoints.dedup();
+        let twice_working = 2.0 * pair.working_pressure_angle;
         Self {
             map: geometry.maps[index],
             mean_stiffness: stiffness.mean(),
             stiffness,
             profile,
+            back_profile,
             index_pinion: index_table(pinion_shown.index, &errors.pinion.index_by_tooth),
             index_wheel: index_table(wheel_shown.index, &errors.wheel.index_by_tooth),
             beta: geometry.normal_backlash[index] / 2.0,
@@ -179,14 +241,25 @@ impl MeshModel {
             damping_ratio,
             contact,
             breakpoints,
+            back_line: [twice_working.sin(), twice_working.cos()],
         }
     }
 
-    /// Per-slot stiffness and composite error at `pos`, and the slot count.
-    /// The stiffness and the profile error come from one lookup (see
-    /// `MeshStiffness::at_with`).
+    /// Both sides' positions at pinion angle `reference + offset` (the parts
+    /// kept apart, see [`MeshMap::position_offset`]).
     #[inline]
-    fn slots(&self, pos: MeshPosition) -> SlotValues {
+    pub fn positions(&self, reference: f64, offset: f64) -> Sides<MeshPosition> {
+        Sides {
+            drive: self.map.position_offset(reference, offset),
+            back: self.map.back_position_offset(reference, offset),
+        }
+    }
+
+    /// Per-slot stiffness and composite error of the drive slots at `pos`,
+    /// and the slot count. The stiffness and the profile error come from one
+    /// lookup (see `MeshStiffness::at_with`).
+    #[inline]
+    fn drive_slots(&self, pos: MeshPosition) -> SlotValues {
         let (value, profile) = self.stiffness.at_with(pos.fraction, &self.profile);
         let teeth = self.map.teeth(pos);
         let mut errors = [0.0; MAX_SLOTS];
@@ -198,50 +271,75 @@ impl MeshModel {
         (value.slots, errors, value.count)
     }
 
-    /// Clearance function f(c): the spring's compression beyond the backlash.
+    /// The same of the back slots at back position `pos`: back-flank profile
+    /// errors, index errors with the opposite sign.
     #[inline]
-    fn compression(&self, c: f64) -> f64 {
-        if c > self.beta {
-            c - self.beta
-        } else if c < -self.beta {
-            c + self.beta
-        } else {
-            0.0
+    fn back_slots(&self, pos: MeshPosition) -> SlotValues {
+        let (value, profile) = self.stiffness.at_with(pos.fraction, &self.back_profile);
+        let teeth = self.map.back_teeth(pos);
+        let mut errors = [0.0; MAX_SLOTS];
+        for k in 0..value.count {
+            let (pinion, wheel) = teeth[k];
+            errors[k] =
+                profile[k] - self.index_pinion[pinion as usize] - self.index_wheel[wheel as usize];
         }
+        (value.slots, errors, value.count)
     }
 
-    /// The spring part of the force law on the slots `(k, e, n)` (of
-    /// [`MeshModel::slots`]) for approach `delta`.
+    /// The spring part of one side on the slots `(k, e, n)` for approach
+    /// `approach`, in the drive side's sense: a slot presses when `approach -
+    /// e > beta` (the back side passes `-delta'` and its `e'`).
     #[inline]
-    fn spring(&self, (k, e, n): SlotValues, delta: f64) -> Spring {
+    fn spring(&self, (k, e, n): SlotValues, approach: f64) -> Spring {
         let total: f64 = k[..n].iter().sum();
         let error = if total > 0.0 {
             k[..n].iter().zip(&e[..n]).map(|(k, e)| k * e).sum::<f64>() / total
         } else {
             0.0
         };
-        let (force, stiffness) = match self.contact {
-            ContactModel::PerPair => {
-                let (mut force, mut pressing) = (0.0, 0.0);
-                for j in 0..n {
-                    let f = self.compression(delta - e[j]);
-                    if f != 0.0 {
-                        force += k[j] * f;
-                        pressing += k[j];
-                    }
-                }
-                (force, pressing)
-            }
-            ContactModel::Weighted => {
-                let f = self.compression(delta - error);
-                (total * f, if f != 0.0 { total } else { 0.0 })
-            }
-        };
-        Spring {
-            force,
-            stiffness,
+        let mut spring = Spring {
+            force: 0.0,
+            stiffness: 0.0,
             total,
             error,
+            deepest: 0.0,
+            pressing: 0,
+            energy: 0.0,
+        };
+        match self.contact {
+            ContactModel::PerPair => {
+                for j in 0..n {
+                    let compression = approach - e[j] - self.beta;
+                    if compression > 0.0 && k[j] > 0.0 {
+                        spring.force += k[j] * compression;
+                        spring.stiffness += k[j];
+                        spring.deepest = spring.deepest.max(compression);
+                        spring.pressing |= 1 << j;
+                        spring.energy += 0.5 * k[j] * compression * compression;
+                    }
+                }
+            }
+            ContactModel::Weighted => {
+                let compression = approach - error - self.beta;
+                if compression > 0.0 && total > 0.0 {
+                    spring.force = total * compression;
+                    spring.stiffness = total;
+                    spring.deepest = compression;
+                    spring.pressing = 1;
+                    spring.energy = 0.5 * total * compression * compression;
+                }
+            }
+        }
+        spring
+    }
+
+    /// Both sides' springs at `pos` for approaches `delta`, each in the drive
+    /// side's sense.
+    #[inline]
+    fn springs(&self, pos: Sides<MeshPosition>, delta: Sides<f64>) -> Sides<Spring> {
+        Sides {
+            drive: self.spring(self.drive_slots(pos.drive), delta.drive),
+            back: self.spring(self.back_slots(pos.back), -delta.back),
         }
     }
 
@@ -251,123 +349,158 @@ impl MeshModel {
         2.0 * self.damping_ratio * (stiffness * self.equivalent_mass).sqrt()
     }
 
-    /// The mesh force at `pos` for approach `delta` (m) and its rate (m/s).
+    /// The mesh force at `pos` for approaches `delta` (m) and their rates (m/s).
     #[inline]
-    pub fn force(&self, pos: MeshPosition, delta: f64, delta_rate: f64) -> MeshForce {
-        let spring = self.spring(self.slots(pos), delta);
-        let damping = self.damping(spring.stiffness) * delta_rate;
+    pub fn force(
+        &self,
+        pos: Sides<MeshPosition>,
+        delta: Sides<f64>,
+        delta_rate: Sides<f64>,
+    ) -> MeshForce {
+        let Sides { drive, back } = self.springs(pos, delta);
+        let drive_force = combine(
+            drive.force,
+            self.damping(drive.stiffness) * delta_rate.drive,
+        );
+        let back_force = -combine(back.force, self.damping(back.stiffness) * -delta_rate.back);
+        let binding = drive.force > 0.0 && back.force > 0.0;
         MeshForce {
-            force: combine(spring.force, damping),
-            stiffness: spring.total,
-            error: spring.error,
+            force: drive_force + back_force,
+            sides: Sides {
+                drive: drive_force,
+                back: back_force,
+            },
+            stiffness: drive.total,
+            error: drive.error,
+            interference: if binding {
+                drive.deepest + back.deepest
+            } else {
+                0.0
+            },
         }
     }
 
-    /// The slopes of the force with respect to the approach and its rate,
-    /// `(dF/d delta, dF/d delta')`, on the branch at `pos`, `delta`, `delta_rate`
-    /// (the variation of stiffness and error with the position is left out: it
-    /// is slow beside the contact's own stiffness).
-    pub fn force_slopes(&self, pos: MeshPosition, delta: f64, delta_rate: f64) -> (f64, f64) {
-        let Spring {
-            force: spring,
-            stiffness,
-            ..
-        } = self.spring(self.slots(pos), delta);
-        let c = self.damping(stiffness);
-        let damping = c * delta_rate;
-        // The branches of `combine`: sum, damping capped at the spring part, or
-        // no force at all.
-        if spring == 0.0 {
+    /// The slopes of each side's force with respect to its own approach and
+    /// its rate, `(dF/d delta, dF/d delta')`, on the branch at `pos`, `delta`,
+    /// `delta_rate` (the variation of stiffness and error with the position is
+    /// left out: it is slow beside the contact's own stiffness).
+    pub fn force_slopes(
+        &self,
+        pos: Sides<MeshPosition>,
+        delta: Sides<f64>,
+        delta_rate: Sides<f64>,
+    ) -> Sides<(f64, f64)> {
+        let springs = self.springs(pos, delta);
+        // The back side's law is the drive side's in -delta': F'(delta') =
+        // -F(-delta'), so its slopes are the drive law's at the mirrored point.
+        Sides {
+            drive: self.slopes(&springs.drive, delta_rate.drive),
+            back: self.slopes(&springs.back, -delta_rate.back),
+        }
+    }
+
+    /// The slopes of [`combine`] on `spring` with approach rate `rate`: sum,
+    /// damping capped at the spring part, or no force at all.
+    fn slopes(&self, spring: &Spring, rate: f64) -> (f64, f64) {
+        let c = self.damping(spring.stiffness);
+        let damping = c * rate;
+        if spring.force == 0.0 {
             (0.0, 0.0)
-        } else if (spring > 0.0 && damping >= spring) || (spring < 0.0 && damping <= spring) {
-            (2.0 * stiffness, 0.0)
-        } else if (spring + damping) * spring.signum() <= 0.0 {
+        } else if damping >= spring.force {
+            (2.0 * spring.stiffness, 0.0)
+        } else if spring.force + damping <= 0.0 {
             (0.0, 0.0)
         } else {
-            (stiffness, c)
+            (spring.stiffness, c)
         }
     }
 
     /// The branch of the force law at `pos` and `delta`.
     #[inline]
-    pub fn branch(&self, pos: MeshPosition, delta: f64) -> Branch {
-        let inside = self
-            .breakpoints
-            .iter()
-            .filter(|b| **b <= pos.fraction)
-            .count() as i64;
-        let stretch = pos.cycle * self.breakpoints.len() as i64 + inside;
-        let (k, e, n) = self.slots(pos);
-        let mut contacts = 0u8;
-        match self.contact {
-            ContactModel::PerPair => {
-                for j in 0..n {
-                    let bits = flank(k[j], self.compression(delta - e[j]));
-                    contacts |= bits << (2 * j);
-                }
-            }
-            ContactModel::Weighted => {
-                let spring = self.spring((k, e, n), delta);
-                contacts = flank(spring.total, spring.force);
-            }
+    pub fn branch(&self, pos: Sides<MeshPosition>, delta: Sides<f64>) -> Branch {
+        let stretch = |p: MeshPosition| {
+            let inside = self
+                .breakpoints
+                .iter()
+                .filter(|b| **b <= p.fraction)
+                .count() as i64;
+            p.cycle * self.breakpoints.len() as i64 + inside
+        };
+        let springs = self.springs(pos, delta);
+        Branch {
+            stretch: stretch(pos.drive),
+            back_stretch: if springs.back.pressing == 0 {
+                Branch::FREE
+            } else {
+                stretch(pos.back)
+            },
+            contacts: springs.drive.pressing | springs.back.pressing << 4,
         }
-        Branch { stretch, contacts }
     }
 
-    /// The approach `delta` at which the spring part equals `force` at `pos`
-    /// (static equilibrium, no damping). At zero force: the drive-flank contact
-    /// limit (the tooth pair with the smallest gap just touching).
-    pub fn static_approach(&self, pos: MeshPosition, force: f64) -> f64 {
-        let (k, e, n) = self.slots(pos);
+    /// The approach at which one side's spring part (in the drive side's
+    /// sense) equals `force >= 0` on the slots `(k, e, n)`, no damping; at
+    /// zero force, the contact limit (the slot with the smallest gap just
+    /// touching). NaN when no slot carries stiffness (only a non-finite
+    /// position gives that), for the caller to refuse rather than a panic.
+    fn pressing_approach(&self, (k, e, n): SlotValues, force: f64) -> f64 {
         let (k, e) = (&k[..n], &e[..n]);
         match self.contact {
             ContactModel::Weighted => {
                 let total: f64 = k.iter().sum();
                 let error = k.iter().zip(e).map(|(k, e)| k * e).sum::<f64>() / total;
-                let flank = if force >= 0.0 { self.beta } else { -self.beta };
-                error + flank + force / total
+                error + self.beta + force / total
             }
             ContactModel::PerPair => {
-                // The spring part is piecewise linear and non-decreasing in delta,
-                // with kinks at e_j +- beta: bracket `force` between kinks and solve
-                // the linear piece.
-                let spring = |delta: f64| {
-                    k.iter()
-                        .zip(e)
-                        .map(|(k, e)| k * self.compression(delta - e))
-                        .sum::<f64>()
-                };
-                let loaded: Vec<usize> = (0..n).filter(|&j| k[j] > 0.0).collect();
-                if force == 0.0 {
-                    return loaded.iter().map(|&j| e[j]).fold(f64::INFINITY, f64::min) + self.beta;
-                }
-                let mut kinks: Vec<f64> = loaded
-                    .iter()
-                    .flat_map(|&j| [e[j] - self.beta, e[j] + self.beta])
+                // The spring part is piecewise linear and non-decreasing, with
+                // kinks where a slot starts to press, at e_j + beta: walk the
+                // kinks upwards until the force is reached.
+                let mut kinks: Vec<(f64, f64)> = (0..n)
+                    .filter(|&j| k[j] > 0.0)
+                    .map(|j| (e[j] + self.beta, k[j]))
                     .collect();
-                kinks.sort_by(f64::total_cmp);
-                let slope_beyond: f64 = loaded.iter().map(|&j| k[j]).sum();
-                let (Some(&first), Some(&last)) = (kinks.first(), kinks.last()) else {
-                    // No slot carries stiffness, which only a non-finite
-                    // position gives: no equilibrium exists, and the answer
-                    // is NaN for the caller to refuse rather than a panic.
+                kinks.sort_by(|a, b| a.0.total_cmp(&b.0));
+                let Some(&(first, _)) = kinks.first() else {
                     return f64::NAN;
                 };
-                if force > spring(last) {
-                    return last + (force - spring(last)) / slope_beyond;
-                }
-                if force < spring(first) {
-                    return first + (force - spring(first)) / slope_beyond;
-                }
-                for pair in kinks.windows(2) {
-                    let (a, b) = (pair[0], pair[1]);
-                    let (fa, fb) = (spring(a), spring(b));
-                    if fb > fa && (fa..=fb).contains(&force) {
-                        return a + (force - fa) * (b - a) / (fb - fa);
+                let (mut at, mut spring, mut slope) = (first, 0.0, 0.0);
+                for &(kink, stiffness) in &kinks {
+                    let reached = spring + slope * (kink - at);
+                    if slope > 0.0 && reached >= force {
+                        break;
                     }
+                    (at, spring) = (kink, reached);
+                    slope += stiffness;
                 }
-                last
+                at + (force - spring) / slope
             }
+        }
+    }
+
+    /// The drive side's approach at which its spring part carries `force >= 0`
+    /// at drive position `pos` (static equilibrium, no damping).
+    pub fn static_drive_approach(&self, pos: MeshPosition, force: f64) -> f64 {
+        self.pressing_approach(self.drive_slots(pos), force)
+    }
+
+    /// The back side's approach `delta'` at which its spring part carries
+    /// `force <= 0` at back position `pos`.
+    pub fn static_back_approach(&self, pos: MeshPosition, force: f64) -> f64 {
+        -self.pressing_approach(self.back_slots(pos), -force)
+    }
+
+    /// Each side's spring part, pressing stiffness and elastic energy
+    /// (static, no damping) at `pos` for approaches `delta`: `(F, K, V)` with
+    /// `F' <= 0` on the back side.
+    pub fn static_springs(
+        &self,
+        pos: Sides<MeshPosition>,
+        delta: Sides<f64>,
+    ) -> Sides<(f64, f64, f64)> {
+        let Sides { drive, back } = self.springs(pos, delta);
+        Sides {
+            drive: (drive.force, drive.stiffness, drive.energy),
+            back: (-back.force, back.stiffness, back.energy),
         }
     }
 }
@@ -382,18 +515,6 @@ fn combine(spring: f64, damping: f64) -> f64 {
         (spring + damping.max(spring)).min(0.0)
     } else {
         0.0
-    }
-}
-
-/// Two-bit flank code of a slot: only slots that carry stiffness count.
-#[inline]
-fn flank(stiffness: f64, compression: f64) -> u8 {
-    if stiffness <= 0.0 || compression == 0.0 {
-        0
-    } else if compression > 0.0 {
-        1
-    } else {
-        2
     }
 }
 

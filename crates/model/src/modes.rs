@@ -1,15 +1,18 @@
-//! The drive linearised about its loaded contact: mass and stiffness matrices in
+//! The drive linearised about a contact state: mass and stiffness matrices in
 //! absolute coordinates and their natural modes.
 //!
-//! Both meshes are taken in contact with their cycle-mean stiffness, backlash
-//! and errors ignored, bearings and shafts as they are. The drive mode decides
+//! Each mesh is taken in contact on the flanks asked for (the drive flanks by
+//! default: the loaded drive) with its cycle-mean stiffness on each, backlash
+//! and errors ignored, bearings and shafts as they are. A side in contact
+//! stiffens its own line of action: the drive side's runs along y, the back
+//! side's along n', which loads the bearings across y too. The drive mode decides
 //! how the motor is held: with a torque input it is free, and the drive's
 //! rotation appears as a rigid-body mode at 0 Hz; the speed servo's integral
 //! gain acts as a torsional spring from the motor to the reference (its
 //! proportional gain is damping and drops out); prescribed motion holds the motor
 //! still, so its coordinate is removed (its entry in every shape is 0).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::modal::{ModalError, Mode, natural_modes};
 use crate::params::{Drive, DriveParams};
@@ -32,9 +35,28 @@ pub struct LinearSystem {
     pub stiffness: Vec<f64>,
 }
 
+/// Which flanks of a mesh a linearisation takes in contact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Flanks {
+    /// The drive flanks (a forward load).
+    #[default]
+    Drive,
+    /// The back flanks (a reversed load).
+    Back,
+    /// Both at once (a binding pair).
+    Both,
+}
+
 impl DriveParams {
-    /// The drive linearised at mean mesh stiffness.
+    /// The drive linearised at mean mesh stiffness on its drive flanks.
     pub fn linearized(&self) -> LinearSystem {
+        self.linearized_about([Flanks::Drive; 2])
+    }
+
+    /// The drive linearised at mean mesh stiffness with each mesh on the
+    /// flanks `flanks` names.
+    pub fn linearized_about(&self, flanks: [Flanks; 2]) -> LinearSystem {
         let mut k = vec![0.0; DOF * DOF];
         let mut add = |g: &[(usize, f64)], stiffness: f64| {
             for &(i, gi) in g {
@@ -47,15 +69,32 @@ impl DriveParams {
             add(&[(a, 1.0), (b, -1.0)], s.stiffness);
         }
         let rb = &self.base_radius;
-        // delta = rb_p theta_p - rb_w theta_w + y_p - y_w.
-        add(
-            &[(1, rb[0]), (2, -rb[1]), (10, 1.0), (11, -1.0)],
-            self.meshes[0].mean_stiffness,
-        );
-        add(
-            &[(3, rb[2]), (4, -rb[3]), (12, 1.0), (13, -1.0)],
-            self.meshes[1].mean_stiffness,
-        );
+        for (m, mesh) in self.meshes.iter().enumerate() {
+            let (p, w) = (2 * m, 2 * m + 1);
+            let [nx, ny] = mesh.back_line;
+            // delta = rb_p theta_p - rb_w theta_w + (y_p - y_w); delta' the
+            // same with (d_p - d_w) . n'.
+            let drive = [
+                (1 + p, rb[p]),
+                (1 + w, -rb[w]),
+                (10 + p, 1.0),
+                (10 + w, -1.0),
+            ];
+            let back = [
+                (1 + p, rb[p]),
+                (1 + w, -rb[w]),
+                (10 + p, ny),
+                (10 + w, -ny),
+                (6 + p, nx),
+                (6 + w, -nx),
+            ];
+            if flanks[m] != Flanks::Back {
+                add(&drive, mesh.mean_stiffness);
+            }
+            if flanks[m] != Flanks::Drive {
+                add(&back, mesh.mean_stiffness);
+            }
+        }
         for (g, bearing) in self.bearings.iter().enumerate() {
             add(&[(6 + g, 1.0)], bearing.stiffness);
             add(&[(10 + g, 1.0)], bearing.stiffness);
@@ -71,10 +110,15 @@ impl DriveParams {
         LinearSystem { mass, stiffness: k }
     }
 
-    /// Natural modes of the linearised drive, ascending; every shape has one
-    /// entry per coordinate of [`COORDINATES`].
+    /// Natural modes of the drive linearised on its drive flanks, ascending;
+    /// every shape has one entry per coordinate of [`COORDINATES`].
     pub fn modes(&self) -> Result<Vec<Mode>, ModalError> {
-        let system = self.linearized();
+        self.modes_about([Flanks::Drive; 2])
+    }
+
+    /// Natural modes of the drive linearised with each mesh on `flanks`.
+    pub fn modes_about(&self, flanks: [Flanks; 2]) -> Result<Vec<Mode>, ModalError> {
+        let system = self.linearized_about(flanks);
         if self.drive != Drive::PrescribedMotion {
             return natural_modes(&system.mass, &system.stiffness);
         }

@@ -14,7 +14,7 @@
 use serde::{Deserialize, Serialize};
 use spurdyn_geometry::MeshPosition;
 
-use crate::mesh::{Branch, MeshForce};
+use crate::mesh::{Branch, MeshForce, Sides};
 use crate::params::{Drive, DriveParams};
 
 use crate::layout::{ACROSS, ALONG, Q, THETA0, rate};
@@ -61,36 +61,51 @@ pub struct Observation {
 }
 
 impl DriveParams {
-    /// Mesh positions of the two pinions (gear 1 at `theta0 + q1`, gear 3 at
-    /// `theta0 / i1 + q3`).
+    /// Both sides' mesh positions of the two pinions (gear 1 at `theta0 +
+    /// q1`, gear 3 at `theta0 / i1 + q3`).
     #[inline]
-    pub fn positions(&self, y: &State) -> [MeshPosition; 2] {
-        [
-            self.meshes[0].map.position_offset(y[THETA0], y[Q[0]]),
-            self.meshes[1]
-                .map
-                .position_offset(y[THETA0] / self.ratios[0], y[Q[2]]),
-        ]
+    pub fn positions(&self, y: &State) -> [Sides<MeshPosition>; 2] {
+        [self.position_of(0, y), self.position_of(1, y)]
     }
 
-    /// The approaches delta of both meshes: `rb_p q_p - rb_w q_w + y_p - y_w`.
+    /// Both sides' positions of mesh `mesh` (0 or 1) alone.
     #[inline]
-    pub fn approaches(&self, y: &State) -> [f64; 2] {
+    fn position_of(&self, mesh: usize, y: &State) -> Sides<MeshPosition> {
+        let pinion_angle = if mesh == 0 {
+            y[THETA0]
+        } else {
+            y[THETA0] / self.ratios[0]
+        };
+        self.meshes[mesh].positions(pinion_angle, y[Q[2 * mesh]])
+    }
+
+    /// The approaches of both meshes, each side along its own line of action:
+    /// `delta = rb_p q_p - rb_w q_w + (d_p - d_w) . n` and `delta'` the same
+    /// along n'.
+    #[inline]
+    pub fn approaches(&self, y: &State) -> [Sides<f64>; 2] {
         [self.approach(0, y), self.approach(1, y)]
     }
 
-    /// The approach of mesh `mesh` (0 or 1) alone, of positions `y` (a state,
-    /// or from [`RATES`] on its rates).
+    /// The approaches of mesh `mesh` (0 or 1) alone, of positions `y` (a
+    /// state, or from [`RATES`] on its rates).
     #[inline]
-    fn approach(&self, mesh: usize, y: &[f64]) -> f64 {
+    fn approach(&self, mesh: usize, y: &[f64]) -> Sides<f64> {
         let rb = &self.base_radius;
         let (p, w) = (2 * mesh, 2 * mesh + 1);
-        rb[p] * y[Q[p]] - rb[w] * y[Q[w]] + y[ALONG[p]] - y[ALONG[w]]
+        let turning = rb[p] * y[Q[p]] - rb[w] * y[Q[w]];
+        let [nx, ny] = self.meshes[mesh].back_line;
+        let along = y[ALONG[p]] - y[ALONG[w]];
+        let across = y[ACROSS[p]] - y[ACROSS[w]];
+        Sides {
+            drive: turning + along,
+            back: turning + ny * along + nx * across,
+        }
     }
 
-    /// The approaches' rates delta' of both meshes.
+    /// The approaches' rates of both meshes.
     #[inline]
-    pub fn approach_rates(&self, y: &State) -> [f64; 2] {
+    pub fn approach_rates(&self, y: &State) -> [Sides<f64>; 2] {
         let v = &y[RATES..SERVO];
         [self.approach(0, v), self.approach(1, v)]
     }
@@ -98,27 +113,14 @@ impl DriveParams {
     /// Branch of each mesh's force law (for event location).
     #[inline]
     pub fn branches(&self, y: &State) -> [Branch; 2] {
-        let pos = self.positions(y);
-        let delta = self.approaches(y);
-        [
-            self.meshes[0].branch(pos[0], delta[0]),
-            self.meshes[1].branch(pos[1], delta[1]),
-        ]
+        [self.branch_of(0, y), self.branch_of(1, y)]
     }
 
     /// Branch of mesh `mesh` (0 or 1) alone: event location bisects only on
     /// the meshes whose branch changed over a step.
     #[inline]
     pub fn branch_of(&self, mesh: usize, y: &State) -> Branch {
-        let pinion_angle = if mesh == 0 {
-            y[THETA0]
-        } else {
-            y[THETA0] / self.ratios[0]
-        };
-        let pos = self.meshes[mesh]
-            .map
-            .position_offset(pinion_angle, y[Q[2 * mesh]]);
-        self.meshes[mesh].branch(pos, self.approach(mesh, y))
+        self.meshes[mesh].branch(self.position_of(mesh, y), self.approach(mesh, y))
     }
 
     /// The derivative `dy` of state `y` under `inputs`; allocation-free.
@@ -185,16 +187,24 @@ impl DriveParams {
         for b in 0..5 {
             dy[rate(Q[b])] = acc[b] - reference[b];
         }
-        let mesh_load = [-f1, f1, -f2, f2];
+        // Each pair's force vector on its wheel, G = F n + F' n' (x, y); on
+        // the pinion -G.
+        let vectors = [0, 1].map(|m| {
+            let [nx, ny] = self.meshes[m].back_line;
+            let f = meshes[m].sides;
+            [nx * f.back, f.drive + ny * f.back]
+        });
         for g in 0..4 {
             let (k, c, m) = (
                 self.bearings[g].stiffness,
                 self.bearings[g].damping,
                 self.mass[g],
             );
+            let sign = if g % 2 == 0 { -1.0 } else { 1.0 };
+            let [gx, gy] = vectors[g / 2];
             let (x, y_) = (ACROSS[g], ALONG[g]);
-            dy[rate(x)] = -(c * v[x] + k * y[x]) / m;
-            dy[rate(y_)] = (mesh_load[g] - c * v[y_] - k * y[y_]) / m;
+            dy[rate(x)] = (sign * gx - c * v[x] - k * y[x]) / m;
+            dy[rate(y_)] = (sign * gy - c * v[y_] - k * y[y_]) / m;
         }
         dy[SERVO] = match self.drive {
             Drive::SpeedServo { .. } => inputs.omega_ref - v[THETA0],
@@ -240,22 +250,26 @@ impl DriveParams {
             self.meshes[0].force_slopes(positions[0], approach[0], rates[0]),
             self.meshes[1].force_slopes(positions[1], approach[1], rates[1]),
         ];
-        // Gradients of the approaches over the positions (and, the same, of
-        // their rates over the rates).
-        let grads: [[(usize, f64); 4]; 2] = [
-            [
-                (Q[0], rb[0]),
-                (Q[1], -rb[1]),
-                (ALONG[0], 1.0),
-                (ALONG[1], -1.0),
-            ],
-            [
-                (Q[2], rb[2]),
-                (Q[3], -rb[3]),
-                (ALONG[2], 1.0),
-                (ALONG[3], -1.0),
-            ],
-        ];
+        // Gradients of each side's approach over the positions (and, the
+        // same, of their rates over the rates).
+        let grads = |m: usize| -> Sides<[(usize, f64); 6]> {
+            let (p, w) = (2 * m, 2 * m + 1);
+            let [nx, ny] = self.meshes[m].back_line;
+            let side = |along: f64, across: f64| {
+                [
+                    (Q[p], rb[p]),
+                    (Q[w], -rb[w]),
+                    (ALONG[p], along),
+                    (ALONG[w], -along),
+                    (ACROSS[p], across),
+                    (ACROSS[w], -across),
+                ]
+            };
+            Sides {
+                drive: side(1.0, 0.0),
+                back: side(ny, nx),
+            }
+        };
         // Generalised forces on each body as linear combinations of the states:
         // (row of the body's acceleration, [(state, coefficient)]).
         let mut torque = [[0.0; STATES]; 6];
@@ -285,13 +299,28 @@ impl DriveParams {
             torque[4][c] -= a;
             torque[5][c] += a;
         }
-        let mut force = [[0.0; STATES]; 2];
+        // Each side's force as a linear combination of the states, and the
+        // net force on the wheel's rotation.
+        let mut side_force = [[[0.0; STATES]; 2]; 2];
         for m in 0..2 {
-            for &(c, g) in &grads[m] {
-                force[m][c] += slopes[m].0 * g;
-                force[m][rate(c)] += slopes[m].1 * g;
+            let g = grads(m);
+            for (s, (grad, slope)) in [(g.drive, slopes[m].drive), (g.back, slopes[m].back)]
+                .into_iter()
+                .enumerate()
+            {
+                for &(c, gc) in &grad {
+                    side_force[m][s][c] += slope.0 * gc;
+                    side_force[m][s][rate(c)] += slope.1 * gc;
+                }
             }
         }
+        let force = side_force.map(|[drive, back]| {
+            let mut net = [0.0; STATES];
+            for c in 0..STATES {
+                net[c] = drive[c] + back[c];
+            }
+            net
+        });
         for c in 0..STATES {
             torque[1][c] -= rb[0] * force[0][c];
             torque[2][c] += rb[1] * force[0][c];
@@ -325,7 +354,8 @@ impl DriveParams {
                 );
             }
         }
-        // Bearings.
+        // Bearings: the force vector G = F n + F' n' on the wheel, -G on the
+        // pinion.
         let load = [-1.0, 1.0, -1.0, 1.0];
         for g in 0..4 {
             let (k, c, m) = (
@@ -339,8 +369,11 @@ impl DriveParams {
             set(rate(y_), y_, -k / m);
             set(rate(y_), rate(y_), -c / m);
             let mesh = g / 2;
+            let [nx, ny] = self.meshes[mesh].back_line;
+            let [drive, back] = &side_force[mesh];
             for col in 0..STATES {
-                set(rate(y_), col, load[g] * force[mesh][col] / m);
+                set(rate(x), col, load[g] * nx * back[col] / m);
+                set(rate(y_), col, load[g] * (drive[col] + ny * back[col]) / m);
             }
         }
     }

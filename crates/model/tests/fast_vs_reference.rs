@@ -19,14 +19,16 @@ fn lte(preset: &str, kind: IntegratorKind, t_end: f64) -> Vec<(f64, f64)> {
 }
 
 #[test]
-fn fast_agrees_with_reference_on_lte_to_1_percent_of_peak_to_peak() {
-    // Over the first second (after 0.1 s) both presets' LTE histories agree to
-    // 1 % of their peak-to-peak at every sample. Over longer runs the rattling
-    // response is sensitive to any perturbation, the reference's own included
-    // (BENCHMARKS.md), so histories are compared where they are determined.
+fn fast_agrees_with_reference_on_lte_to_half_a_percent_of_peak_to_peak() {
+    // From 0.1 s to 0.6 s both presets' LTE histories agree to 0.5 % of their
+    // peak-to-peak at every sample (measured on the two-sided mesh: 0.14 %
+    // and 0.11 %). Later the rattling response amplifies any perturbation:
+    // by 0.7-1 s the fast run is 0.4-0.9 % away (the reference at a tenth of
+    // its tolerances 0.02-0.11 %), so histories are compared only where they
+    // are determined and the rest in distribution (`cargo xtask accuracy`).
     for preset in ["paper-baseline", "paper-optimized"] {
-        let reference = lte(preset, IntegratorKind::REFERENCE, 1.0);
-        let fast = lte(preset, IntegratorKind::Fast, 1.0);
+        let reference = lte(preset, IntegratorKind::REFERENCE, 0.6);
+        let fast = lte(preset, IntegratorKind::Fast, 0.6);
         let window = |s: &[(f64, f64)]| {
             s.iter()
                 .filter(|(t, _)| *t >= 0.1)
@@ -42,7 +44,7 @@ fn fast_agrees_with_reference_on_lte_to_1_percent_of_peak_to_peak() {
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
         assert!(
-            worst < 0.01 * pp,
+            worst < 0.005 * pp,
             "{preset}: max |dLTE| = {worst:e} rad, {:.3} % of p-p {pp:e}",
             100.0 * worst / pp
         );
@@ -50,65 +52,66 @@ fn fast_agrees_with_reference_on_lte_to_1_percent_of_peak_to_peak() {
 }
 
 #[test]
-fn jacobian_matches_finite_differences_inside_a_branch() {
+fn jacobian_matches_finite_differences_inside_a_branch_on_either_flank() {
     // Ideal gears with constant stiffness (no slow position dependence), loaded
     // and moving: every column of the analytic Jacobian against central
-    // differences of the right-hand side.
-    let p = params(
-        "paper-baseline",
-        &[
-            IDEAL,
-            &[
-                "load.torque={kind=\"sine\",mean_nm=0.05,amplitude_nm=0.02,frequency_cycles_per_rad=0.3}",
-            ],
-        ],
-    );
-    let mut y = p.initial_state(0.7, p.omega_ref, 0.0);
-    for (i, v) in y.iter_mut().enumerate().skip(15).take(13) {
-        *v += 1e-6 * (i as f64).sin();
-    }
-    let inputs = Inputs {
-        motor_torque: 0.0,
-        load_torque: 0.0,
-        omega_ref: p.omega_ref,
-    };
-    let mut jac: Matrix = [0.0; STATES * STATES];
-    p.jacobian(&y, &inputs, &mut jac);
-    // The fast integrator solves the cross-LOA bearing translations (x1..x4
-    // and their rates) as separate 2 x 2 blocks: nothing may couple them to the
-    // rest.
+    // differences of the right-hand side, with the load forward (drive flanks)
+    // and reversed (back flanks, along the other line of action).
     let across = [6, 7, 8, 9, 20, 21, 22, 23];
-    for r in 0..STATES {
-        for c in 0..STATES {
-            if across.contains(&r) != across.contains(&c) {
-                assert_eq!(jac[r * STATES + c], 0.0, "coupling ({r}, {c})");
-            }
+    for mean in [0.05, -0.05] {
+        let load = format!(
+            "load.torque={{kind=\"sine\",mean_nm={mean},amplitude_nm=0.02,frequency_cycles_per_rad=0.3}}"
+        );
+        let p = params("paper-baseline", &[IDEAL, &[load.as_str()]]);
+        let mut y = p.initial_state(0.7, p.omega_ref, 0.0);
+        for (i, v) in y.iter_mut().enumerate().skip(15).take(13) {
+            *v += 1e-6 * (i as f64).sin();
         }
-    }
-    // Central differences carry round-off of the row's size over h: compare
-    // each entry to 1e-6 of its row's largest entry.
-    let row_scale: Vec<f64> = (0..STATES)
-        .map(|r| {
-            jac[r * STATES..(r + 1) * STATES]
-                .iter()
-                .fold(0.0, |m: f64, v| m.max(v.abs()))
-        })
-        .collect();
-    for c in 0..STATES {
-        let h = 1e-9 * y[c].abs().max(1e-6);
-        let (mut up, mut down) = (y, y);
-        up[c] += h;
-        down[c] -= h;
-        let (mut fu, mut fd) = ([0.0; STATES], [0.0; STATES]);
-        p.derivative(&up, &inputs, &mut fu);
-        p.derivative(&down, &inputs, &mut fd);
-        for r in 0..STATES {
-            let fd_value = (fu[r] - fd[r]) / (2.0 * h);
-            let analytic = jac[r * STATES + c];
-            assert!(
-                (fd_value - analytic).abs() <= 1e-6 * row_scale[r],
-                "d f{r} / d y{c}: {analytic} vs {fd_value}"
-            );
+        let inputs = Inputs {
+            motor_torque: 0.0,
+            load_torque: 0.0,
+            omega_ref: p.omega_ref,
+        };
+        let branches = p.branches(&y);
+        let expected = if mean > 0.0 { 1 } else { -1 };
+        assert!(
+            branches.iter().all(|b| b.contact() == expected),
+            "{branches:?}"
+        );
+        let mut jac: Matrix = [0.0; STATES * STATES];
+        p.jacobian(&y, &inputs, &mut jac);
+        // The translations across the drive lines of action (x1..x4 and
+        // their rates) couple to the rest only through back-flank contact.
+        let coupled = (0..STATES).any(|r| {
+            (0..STATES)
+                .any(|c| across.contains(&r) != across.contains(&c) && jac[r * STATES + c] != 0.0)
+        });
+        assert_eq!(coupled, mean < 0.0, "load {mean}");
+        // Central differences carry round-off of the row's size over h: compare
+        // each entry to 1e-6 of its row's largest entry.
+        let row_scale: Vec<f64> = (0..STATES)
+            .map(|r| {
+                jac[r * STATES..(r + 1) * STATES]
+                    .iter()
+                    .fold(0.0, |m: f64, v| m.max(v.abs()))
+            })
+            .collect();
+        for c in 0..STATES {
+            let h = 1e-9 * y[c].abs().max(1e-6);
+            let (mut up, mut down) = (y, y);
+            up[c] += h;
+            down[c] -= h;
+            let (mut fu, mut fd) = ([0.0; STATES], [0.0; STATES]);
+            p.derivative(&up, &inputs, &mut fu);
+            p.derivative(&down, &inputs, &mut fd);
+            for r in 0..STATES {
+                let fd_value = (fu[r] - fd[r]) / (2.0 * h);
+                let analytic = jac[r * STATES + c];
+                assert!(
+                    (fd_value - analytic).abs() <= 1e-6 * row_scale[r],
+                    "load {mean}: d f{r} / d y{c}: {analytic} vs {fd_value}"
+                );
+            }
         }
     }
 }

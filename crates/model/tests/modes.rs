@@ -4,7 +4,7 @@
 mod common;
 
 use common::{IDEAL, NO_BACKLASH, params};
-use spurdyn_model::modes::DOF;
+use spurdyn_model::modes::{DOF, Flanks};
 use spurdyn_model::signal::amplitude_spectrum;
 use spurdyn_model::{Inputs, IntegratorKind, STATES, Simulation};
 
@@ -106,15 +106,29 @@ fn stiffness_matrix_stores_the_potential_energy_of_the_force_laws() {
 
 #[test]
 fn free_vibration_spectrum_peaks_at_the_natural_frequencies() {
-    // The ideal, undamped, unloaded drive released from a twisted input shaft
-    // vibrates in its modes; the spectrum of the input shaft twist must peak at
-    // the modal frequencies that participate.
-    let p = params("paper-baseline", &[IDEAL, NO_BACKLASH, FREE]);
+    // The ideal, undamped drive held in equilibrium on its drive flanks (a
+    // motor torque balancing the load, at rest) and released from a twisted
+    // input shaft vibrates in its modes; the spectrum of the input shaft twist
+    // must peak at the modal frequencies that participate. The preload (0.24
+    // N on pair 1) is sixty times the mesh force the twist adds, so no flank
+    // separates and the motion is the linear one.
+    let p = params(
+        "paper-baseline",
+        &[
+            IDEAL,
+            NO_BACKLASH,
+            FREE,
+            &[
+                "drive={kind=\"torque\",torque_nm=0.0005}",
+                "load.torque={kind=\"constant\",torque_nm=0.05}",
+            ],
+        ],
+    );
     let modes = p.modes().unwrap();
-    let mut y = [0.0; STATES];
-    y[1] = 2e-7; // theta1 - theta0: a twisted input shaft
+    let mut y = p.initial_state(0.0, 0.0, 0.0);
+    y[1] += 2e-7; // theta1 - theta0: a twisted input shaft
     let inputs = Inputs {
-        motor_torque: 0.0,
+        motor_torque: 0.0005,
         load_torque: 0.0,
         omega_ref: 0.0,
     };
@@ -133,6 +147,11 @@ fn free_vibration_spectrum_peaks_at_the_natural_frequencies() {
     for k in 1..=n {
         sim.advance_to(k as f64 / rate).unwrap();
         twist.push(sim.state_vector()[1]);
+        let sample = sim.sample();
+        assert!(
+            sample.contact1 == 1 && sample.contact2 == 1,
+            "left the drive flanks at {k}"
+        );
     }
     let spectrum = amplitude_spectrum(&twist, rate).unwrap();
     // The three strongest local maxima.
@@ -157,4 +176,52 @@ fn free_vibration_spectrum_peaks_at_the_natural_frequencies() {
             "peak at {f} Hz is {nearest} Hz from every mode: {elastic:?}"
         );
     }
+}
+
+#[test]
+fn the_back_flanks_give_the_drive_flanks_modes_and_both_stiffen_them() {
+    // The bearings are isotropic, and the back line of action is the drive
+    // line rotated by 2 alpha': a mesh on its back flanks has the same modes
+    // as on its drive flanks (the bearing coordinates rotated), while both
+    // flanks at once add a second mesh spring and raise the mesh modes.
+    let p = params("paper-baseline", &[IDEAL]);
+    let frequencies = |flanks| -> Vec<f64> {
+        p.modes_about(flanks)
+            .unwrap()
+            .iter()
+            .map(|m| m.frequency_hz)
+            .collect()
+    };
+    let drive = frequencies([Flanks::Drive; 2]);
+    for flanks in [
+        [Flanks::Back, Flanks::Back],
+        [Flanks::Back, Flanks::Drive],
+        [Flanks::Drive, Flanks::Back],
+    ] {
+        // A symmetric eigensolver resolves eigenvalues (f^2) to round-off of
+        // the largest one, so the 1.7 Hz load mode beside 90 kHz mesh modes is
+        // good to about 1e-7 of itself: compare f^2 against the largest f^2.
+        let largest = drive.iter().fold(0.0f64, |m, f| m.max(f * f));
+        for (a, b) in drive.iter().zip(frequencies(flanks)) {
+            assert!(
+                (a * a - b * b).abs() <= 1e-12 * largest,
+                "{flanks:?}: {a} vs {b}"
+            );
+        }
+    }
+    let both = frequencies([Flanks::Both, Flanks::Drive]);
+    let highest = |f: &[f64]| f.iter().copied().fold(0.0, f64::max);
+    assert!(
+        highest(&both) > 1.05 * highest(&drive),
+        "{both:?} vs {drive:?}"
+    );
+    // Bearings across the line of action take part only with back contact.
+    let across_share = |flanks| {
+        p.modes_about(flanks)
+            .unwrap()
+            .iter()
+            .map(|m| m.shape[6..10].iter().map(|v| v.abs()).sum::<f64>())
+            .fold(0.0, f64::max)
+    };
+    assert!(across_share([Flanks::Back; 2]) > 0.0);
 }

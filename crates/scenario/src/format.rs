@@ -135,6 +135,15 @@ pub enum ErrorSpec {
         /// Phases of the index harmonics (deg); drawn from the seed if absent.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         index_phases_deg: Option<Vec<f64>>,
+        /// Back flanks' profile slope deviation fHa (um); the drive flanks' if absent.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        back_profile_slope_um: Option<f64>,
+        /// Back flanks' profile form deviation ffa (um); the drive flanks' if absent.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        back_profile_form_um: Option<f64>,
+        /// Phase of the back flanks' form sine (deg); drawn from the seed if absent.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        back_profile_phase_deg: Option<f64>,
     },
     /// Amplitudes from the ISO 1328-1 tolerances of a grade: fHa = fHaT,
     /// ffa = ffaT, A_1 = FpT (the paper's use of its tolerance table).
@@ -156,6 +165,9 @@ pub enum ErrorSpec {
         /// Phase of the index harmonic (deg); drawn from the seed if absent.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         index_phases_deg: Option<Vec<f64>>,
+        /// Phase of the back flanks' form sine (deg); drawn from the seed if absent.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        back_profile_phase_deg: Option<f64>,
     },
 }
 
@@ -165,6 +177,10 @@ fn default_edition() -> Edition {
 
 fn one() -> f64 {
     1.0
+}
+
+fn half() -> f64 {
+    0.5
 }
 
 /// One gear pair.
@@ -179,6 +195,10 @@ pub struct PairSpec {
     pub face_width_mm: f64,
     /// Normal backlash, the full free play along the line of action (um).
     pub normal_backlash_um: f64,
+    /// Share of the tooth thinning that makes the backlash taken by the pinion
+    /// (the wheel takes the rest).
+    #[serde(default = "half")]
+    pub thinning_pinion_share: f64,
     /// Operating centre distance (mm); absent: the one the profile shifts imply.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub centre_distance_mm: Option<f64>,

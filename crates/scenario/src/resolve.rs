@@ -5,7 +5,7 @@ use serde::Serialize;
 use spurdyn_geometry::iso1328::{ToleranceQuery, Tolerances, tolerances};
 use spurdyn_geometry::{
     BodyShape, GearBody, GearErrors, GearGeometry, GearPhases, Harmonic, IndexError, Material,
-    MeshMap, PairDesign, PairErrors, PairGeometry, ProfileError, seeded_phases,
+    MeshMap, PairDesign, PairErrors, PairGeometry, ProfileError, Thinning, seeded_phases,
 };
 
 use spurdyn_stiffness::{Hertz, IsoStiffness, MeshStiffness, PemOptions, PemPair, StiffnessModel};
@@ -52,6 +52,8 @@ pub struct DriveGeometry {
     /// Normal backlash of each pair (m); the force law uses half of it.
     #[serde(rename = "normal_backlash_m")]
     pub normal_backlash: [f64; 2],
+    /// How each pair's teeth are thinned to make that backlash.
+    pub thinning: [Thinning; 2],
     /// Mesh-position maps with each pair's initial phase and tooth offset.
     #[serde(skip)]
     pub maps: [MeshMap; 2],
@@ -142,20 +144,29 @@ impl Scenario {
         }
         let pairs: [PairGeometry; 2] = pairs.try_into().expect("two pairs");
         let specs = [&self.pair1, &self.pair2];
+        let normal_backlash = specs.map(|spec| um(spec.normal_backlash_um));
+        let mut thinning = [Thinning::NONE; 2];
+        for (i, spec) in specs.iter().enumerate() {
+            thinning[i] =
+                Thinning::for_backlash(&pairs[i], normal_backlash[i], spec.thinning_pinion_share)
+                    .map_err(|e| ScenarioError::Design {
+                    key: format!("pair{}", i + 1),
+                    message: e.to_string(),
+                })?;
+        }
         let maps = [0, 1].map(|i| {
             MeshMap::new(
                 &pairs[i],
                 um(specs[i].initial_mesh_phase_um),
                 specs[i].wheel_tooth_offset,
+                &thinning[i],
             )
         });
         Ok(DriveGeometry {
             pairs,
             gears: gears.try_into().expect("four gears"),
-            normal_backlash: [
-                um(self.pair1.normal_backlash_um),
-                um(self.pair2.normal_backlash_um),
-            ],
+            normal_backlash,
+            thinning,
             maps,
         })
     }
@@ -222,6 +233,7 @@ impl Scenario {
             profile_cycles: 1.0,
             profile_phase_deg: None,
             index_phases_deg: None,
+            back_profile_phase_deg: None,
         });
         let (amplitudes, tolerance) = pair_grade
             .as_ref()
@@ -231,15 +243,15 @@ impl Scenario {
         let ErrorAmplitudes {
             slope_um,
             form_um,
+            back_slope_um,
+            back_form_um,
             cycles,
             index_um,
             profile_phase_deg,
+            back_profile_phase_deg,
             index_phases_deg,
         } = amplitudes;
-        let (slope_um, form_um) = (
-            slope_um * pair.profile_error_scale,
-            form_um * pair.profile_error_scale,
-        );
+        let scaled = |um: f64| um * pair.profile_error_scale;
         let index_um: Vec<f64> = index_um
             .iter()
             .map(|a| a * pair.index_error_scale)
@@ -247,14 +259,21 @@ impl Scenario {
         let drawn = seeded_phases(self.error_seed, number as u32, index_um.len());
         let phases = GearPhases {
             profile: profile_phase_deg.map_or(drawn.profile, f64::to_radians),
+            back_profile: back_profile_phase_deg.map_or(drawn.back_profile, f64::to_radians),
             index: index_phases_deg
                 .map_or(drawn.index, |p| p.iter().map(|d| d.to_radians()).collect()),
         };
         let profile = ProfileError {
-            slope: um(slope_um),
-            form: um(form_um),
+            slope: um(scaled(slope_um)),
+            form: um(scaled(form_um)),
             cycles,
             phase: phases.profile,
+        };
+        let back_profile = ProfileError {
+            slope: um(scaled(back_slope_um)),
+            form: um(scaled(back_form_um)),
+            cycles,
+            phase: phases.back_profile,
         };
         let index = IndexError {
             harmonics: index_um
@@ -266,8 +285,8 @@ impl Scenario {
                 })
                 .collect(),
         };
-        let errors =
-            GearErrors::new(geometry, profile, index).map_err(|e| design_error(e.to_string()))?;
+        let errors = GearErrors::new(geometry, profile, back_profile, index)
+            .map_err(|e| design_error(e.to_string()))?;
         Ok(ResolvedGear {
             material_name: spec.material.clone(),
             material,
@@ -279,13 +298,17 @@ impl Scenario {
     }
 }
 
-/// A gear's error amplitudes in the scenario's units, whatever their source.
+/// A gear's error amplitudes in the scenario's units, whatever their source;
+/// the back flanks have the drive flanks' tolerances unless measured.
 struct ErrorAmplitudes {
     slope_um: f64,
     form_um: f64,
+    back_slope_um: f64,
+    back_form_um: f64,
     cycles: f64,
     index_um: Vec<f64>,
     profile_phase_deg: Option<f64>,
+    back_profile_phase_deg: Option<f64>,
     index_phases_deg: Option<Vec<f64>>,
 }
 
@@ -305,13 +328,19 @@ impl ErrorSpec {
                 index_amplitudes_um,
                 profile_phase_deg,
                 index_phases_deg,
+                back_profile_slope_um,
+                back_profile_form_um,
+                back_profile_phase_deg,
             } => (
                 ErrorAmplitudes {
                     slope_um: *profile_slope_um,
                     form_um: *profile_form_um,
+                    back_slope_um: back_profile_slope_um.unwrap_or(*profile_slope_um),
+                    back_form_um: back_profile_form_um.unwrap_or(*profile_form_um),
                     cycles: *profile_cycles,
                     index_um: index_amplitudes_um.clone(),
                     profile_phase_deg: *profile_phase_deg,
+                    back_profile_phase_deg: *back_profile_phase_deg,
                     index_phases_deg: index_phases_deg.clone(),
                 },
                 None,
@@ -323,6 +352,7 @@ impl ErrorSpec {
                 profile_cycles,
                 profile_phase_deg,
                 index_phases_deg,
+                back_profile_phase_deg,
             } => {
                 let query = ToleranceQuery {
                     module_mm,
@@ -336,9 +366,12 @@ impl ErrorSpec {
                     ErrorAmplitudes {
                         slope_um: t.profile_slope_um,
                         form_um: t.profile_form_um,
+                        back_slope_um: t.profile_slope_um,
+                        back_form_um: t.profile_form_um,
                         cycles: *profile_cycles,
                         index_um: vec![t.cumulative_pitch_um],
                         profile_phase_deg: *profile_phase_deg,
+                        back_profile_phase_deg: *back_profile_phase_deg,
                         index_phases_deg: index_phases_deg.clone(),
                     },
                     Some(t),

@@ -439,6 +439,26 @@ pub const KEYS: &[Key] = &[
     )
     .optional("drawn from error_seed")
     .within(Range::Finite),
+    Key::value(
+        "gear*.errors.back_profile_slope_um",
+        "back flanks' profile slope deviation fHa (a measured gear's other flank)",
+    )
+    .of(EXPLICIT)
+    .optional("profile_slope_um: the same tolerance on both flanks")
+    .within(Range::Closed(-MAX_ERROR_UM, MAX_ERROR_UM)),
+    Key::value(
+        "gear*.errors.back_profile_form_um",
+        "back flanks' profile form deviation ffa, peak to peak",
+    )
+    .of(EXPLICIT)
+    .optional("profile_form_um")
+    .within(ERROR_AMPLITUDE),
+    Key::value(
+        "gear*.errors.back_profile_phase_deg",
+        "phase of the back flanks' profile form sine",
+    )
+    .optional("drawn from error_seed, in a stream of its own")
+    .within(Range::Finite),
     Key::table("pair1", "Pair 1: gears 1 and 2."),
     Key::table("pair2", "Pair 2: gears 3 and 4."),
     Key::value("pair*.module_mm", "module m").within(Range::AboveTo(0.0, 100.0)),
@@ -450,6 +470,13 @@ pub const KEYS: &[Key] = &[
         "normal backlash, the full free play along the line of action",
     )
     .within(ERROR_AMPLITUDE),
+    Key::plain(
+        "pair*.thinning_pinion_share",
+        "dimensionless",
+        "share of the tooth thinning that makes the backlash taken by the pinion (the wheel takes the rest); it places the pinion's back flanks",
+    )
+    .optional("0.5")
+    .within(Range::Closed(0.0, 1.0)),
     Key::value("pair*.centre_distance_mm", "operating centre distance")
         .optional("the one the profile shifts imply")
         .within(POSITIVE),

@@ -54,32 +54,32 @@ pub trait SecondOrder<const N: usize, const P: usize, const V: usize, const D: u
     fn jacobian(&self, y: &[f64; N], inputs: &Self::Inputs, jac: &mut [f64]);
 }
 
-/// The drive: positions are the angles, the bearing translations along the
-/// lines of action and the servo integral (its derivative is a rate); the
-/// translations across the lines of action, which nothing forces (no tooth
-/// friction), are four decoupled pairs.
-impl SecondOrder<STATES, 11, 10, 4> for DriveParams {
-    const POSITIONS: [usize; 11] = [
-        THETA0, Q[0], Q[1], Q[2], Q[3], Q[4], ALONG[0], ALONG[1], ALONG[2], ALONG[3], SERVO,
+/// The drive: positions are the angles, the bearing translations and the
+/// servo integral (its derivative is a rate). The translations across the
+/// drive lines of action are coupled too: back-flank contact loads them along
+/// the back line of action.
+impl SecondOrder<STATES, 15, 14, 0> for DriveParams {
+    const POSITIONS: [usize; 15] = [
+        THETA0, Q[0], Q[1], Q[2], Q[3], Q[4], ACROSS[0], ACROSS[1], ACROSS[2], ACROSS[3], ALONG[0],
+        ALONG[1], ALONG[2], ALONG[3], SERVO,
     ];
-    const RATES: [usize; 10] = [
+    const RATES: [usize; 14] = [
         rate(THETA0),
         rate(Q[0]),
         rate(Q[1]),
         rate(Q[2]),
         rate(Q[3]),
         rate(Q[4]),
+        rate(ACROSS[0]),
+        rate(ACROSS[1]),
+        rate(ACROSS[2]),
+        rate(ACROSS[3]),
         rate(ALONG[0]),
         rate(ALONG[1]),
         rate(ALONG[2]),
         rate(ALONG[3]),
     ];
-    const DECOUPLED: [(usize, usize); 4] = [
-        (ACROSS[0], rate(ACROSS[0])),
-        (ACROSS[1], rate(ACROSS[1])),
-        (ACROSS[2], rate(ACROSS[2])),
-        (ACROSS[3], rate(ACROSS[3])),
-    ];
+    const DECOUPLED: [(usize, usize); 0] = [];
 
     fn jacobian(&self, y: &[f64; STATES], inputs: &Inputs, jac: &mut [f64]) {
         let mut j: Matrix = [0.0; STATES * STATES];
@@ -283,9 +283,9 @@ impl<const P: usize, const V: usize, const D: usize> Factorization<P, V, D> {
 ))]
 pub struct Ros2<
     const N: usize = STATES,
-    const P: usize = 11,
-    const V: usize = 10,
-    const D: usize = 4,
+    const P: usize = 15,
+    const V: usize = 14,
+    const D: usize = 0,
     I = Inputs,
     B = [Branch; 2],
 > {
