@@ -266,3 +266,48 @@ fn an_altered_saved_state_is_refused() {
         }
     }
 }
+
+#[test]
+fn the_bearings_across_the_line_of_action_are_loaded_only_through_back_contact() {
+    // The drive force acts along n (y), the back force along n', which has a
+    // component across y: the bearing force across y (mass times acceleration
+    // plus the bearing's own spring and damper) is the back force's x share,
+    // non-zero only while a back slot presses.
+    let p = params("paper-baseline", &[]);
+    let mut sim = Simulation::new(p.clone(), IntegratorKind::REFERENCE);
+    let inputs = spurdyn_model::Inputs::nominal(&p);
+    let (mut loaded, mut unloaded) = ([0; 2], [0; 2]);
+    for k in 1..=4000 {
+        sim.advance_to(k as f64 * 1e-4).unwrap();
+        let y = *sim.state_vector();
+        let mut dy = [0.0; spurdyn_model::STATES];
+        let seen = p.derivative(&y, &inputs, &mut dy);
+        let branches = p.branches(&y);
+        for g in 0..4 {
+            let (x, v) = (6 + g, 20 + g);
+            let b = &p.bearings[g];
+            let terms = [p.mass[g] * dy[v], b.damping * y[v], b.stiffness * y[x]];
+            let load: f64 = terms.iter().sum();
+            let round_off = 1e-12 * terms.iter().map(|t| t.abs()).sum::<f64>();
+            let mesh = g / 2;
+            let back = seen.meshes[mesh].sides.back;
+            let expected = if g % 2 == 0 { -1.0 } else { 1.0 } * p.meshes[mesh].back_line[0] * back;
+            let pressing = matches!(branches[mesh].contact(), -1 | 2);
+            // A pressing slot may carry no force while it springs back faster
+            // than its compression allows (the contact never pulls).
+            assert!(back == 0.0 || pressing, "gear {} at step {k}", g + 1);
+            assert!(
+                (load - expected).abs() <= 1e-9 * expected.abs() + round_off,
+                "gear {}: {load} vs {expected}",
+                g + 1
+            );
+            if back != 0.0 {
+                loaded[mesh] += 1;
+            } else {
+                unloaded[mesh] += 1;
+            }
+        }
+    }
+    // Both states occur on pair 1 of the preset (it rattles and binds).
+    assert!(loaded[0] > 0 && unloaded[0] > 0, "{loaded:?} {unloaded:?}");
+}

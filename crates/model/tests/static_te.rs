@@ -79,7 +79,87 @@ fn reversing_the_load_crosses_the_backlash() {
         "{shift} vs {}",
         backlash + elastic
     );
-    assert!(ahead.forces[0] < 0.0 && ahead.approach[0] < -beta[0]);
+    // Reversed, every pair presses on its back flanks alone.
+    for m in 0..2 {
+        assert!(ahead.forces[m] < 0.0 && ahead.back_approach[m] < -beta[m]);
+        assert_eq!(ahead.sides[m].drive, 0.0);
+        assert_eq!(ahead.sides[m].back, ahead.forces[m]);
+    }
+}
+
+#[test]
+fn a_reversed_load_mirrors_the_forward_static_te_on_the_back_flanks() {
+    // No errors, constant stiffness: the back flanks are the drive flanks
+    // mirrored about the line of centres and the bearings are isotropic, so
+    // -M gives exactly the opposite of every rotation +M gives; the bearings
+    // yield along n' instead of n (the same length, across the drive line too).
+    let p = params("paper-baseline", &[IDEAL]);
+    for theta in [0.0, 0.37, 4.1] {
+        let (forward, reversed) = (
+            p.static_equilibrium(theta, 0.05),
+            p.static_equilibrium(theta, -0.05),
+        );
+        for b in 0..5 {
+            let (a, r) = (forward.q[b], reversed.q[b]);
+            assert!((a + r).abs() <= 1e-12 * a.abs(), "q{}: {a} vs {r}", b + 1);
+        }
+        for g in 0..4 {
+            assert_eq!(forward.x[g], 0.0);
+            let (along, back) = (forward.y[g].abs(), reversed.x[g].hypot(reversed.y[g]));
+            assert!(
+                (along - back).abs() <= 1e-12 * along,
+                "gear {}: {along} vs {back}",
+                g + 1
+            );
+            assert!(reversed.x[g] != 0.0);
+        }
+    }
+}
+
+#[test]
+fn the_back_flanks_run_through_the_drive_flanks_stiffness_backwards() {
+    // With no errors each side's pressing stiffness is its slots' k_t w summed.
+    // The back side's, as the pinion turns forward, is the drive side's run
+    // backwards in time: K_back(theta) = K_drive(c - theta) with c fixed by
+    // the back flanks' roll constant, for the PEM's varying k(u).
+    let p = params(
+        "paper-baseline",
+        &[&[
+            "gear1.enable_profile_error=false",
+            "gear2.enable_profile_error=false",
+            "gear1.enable_index_error=false",
+            "gear2.enable_index_error=false",
+            "pair1.initial_mesh_phase_um=37",
+        ]],
+    );
+    let mesh = &p.meshes[0];
+    let pair = &p.geometry.pairs[0];
+    let z = f64::from(pair.pinion.teeth);
+    let pitch_angle = std::f64::consts::TAU / z;
+    // xi(theta) = theta z / 2 pi + u0 / pb and the back fraction is
+    // (C - 2 s_A) / pb - xi(theta): the mirror image is at c - theta.
+    let u0 = 37e-6 / pair.base_pitch;
+    let d = (mesh.map.back_roll_constant() - 2.0 * pair.contact_start) / pair.base_pitch;
+    let c = (d - 2.0 * u0) * pitch_angle;
+    // Deep on both sides, every slot on the path presses.
+    let deep = spurdyn_model::mesh::Sides {
+        drive: 1e-3,
+        back: -1e-3,
+    };
+    let (mut varied, mut worst) = (0.0f64, 0.0f64);
+    let n = 997;
+    for j in 0..n {
+        let theta = 3.0 + pitch_angle * j as f64 / n as f64;
+        let back = mesh.static_springs(mesh.positions(theta, 0.0), deep).back.1;
+        let drive = mesh
+            .static_springs(mesh.positions(c - theta, 0.0), deep)
+            .drive
+            .1;
+        worst = worst.max((back - drive).abs() / drive);
+        varied = varied.max((back / mesh.mean_stiffness - 1.0).abs());
+    }
+    assert!(varied > 0.1, "k(u) should vary over the cycle: {varied}");
+    assert!(worst < 1e-9, "worst relative difference {worst:e}");
 }
 
 #[test]
