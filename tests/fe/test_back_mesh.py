@@ -70,13 +70,15 @@ def cycles(zp, zw):
     return (1, zp - 1, zp + 3, zw - 1, zw + 2)
 
 
-# Pair index in the report, and the scenario edits: both paper pairs, and pair 1
-# with profile shifts at a centre distance 10.7 um over the zero-backlash one
-# (13.5493 mm), where part of the backlash is the spread of the centres and
-# the rest is tooth thinning.
+# Pair index in the report, and the scenario edits: both paper pairs; pair 2
+# with the pinion taking 80 % of the thinning (the pinion's share alone moves
+# its back flanks); and pair 1 with profile shifts at a centre distance
+# 10.7 um over the zero-backlash one (13.5493 mm), where part of the backlash
+# is the spread of the centres and the rest is tooth thinning.
 CASES = {
     "pair 1 (18/90, m 0.25)": (0, ()),
     "pair 2 (18/360, m 0.5)": (1, ()),
+    "pair 2, pinion share 0.8": (1, ("pair2.thinning_pinion_share=0.8",)),
     "pair 1 shifted, x 0.3/-0.1, a 13.56 mm": (
         0,
         (

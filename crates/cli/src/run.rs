@@ -255,6 +255,9 @@ struct Summary<'a> {
     metrics: &'a Metrics,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     counters: Option<Counters>,
+    /// What the run's numbers should be read with (a pair that binds).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    warnings: Vec<String>,
 }
 
 /// The integrator's counters in `summary.json` (dynamic runs).
@@ -377,6 +380,7 @@ fn write_summary(o: &Output, p: &DriveParams, mode: Mode, run: &Run) -> Result<(
         t_end_s: p.t_end,
         metrics: &run.metrics,
         counters,
+        warnings: spurdyn_model::binding::warnings(p, &run.metrics),
     })?;
     crate::atomic::write(&o.dir.join("summary.json"), json)
 }

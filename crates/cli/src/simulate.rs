@@ -58,6 +58,9 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, String> {
     let output = args.figures.output(&args.out, &s.scenario);
     let result = run::execute(&p, mode, Some(&output), &|t| bar.at(t))?;
     bar.finish();
+    for warning in spurdyn_model::binding::warnings(&p, &result.metrics) {
+        eprintln!("warning: {warning}");
+    }
     Ok(report(&args.out, &result.metrics, args.figures.write))
 }
 
@@ -68,5 +71,8 @@ pub fn static_te(args: &StaticArgs) -> Result<String, String> {
     let p = run::resolve(&s.scenario, &s.edits()?, args.t_end)?;
     let output = args.figures.output(&args.out, &s.scenario);
     let result = run::execute(&p, Mode::Static, Some(&output), &|_| {})?;
+    for warning in spurdyn_model::binding::warnings(&p, &result.metrics) {
+        eprintln!("warning: {warning}");
+    }
     Ok(report(&args.out, &result.metrics, args.figures.write))
 }

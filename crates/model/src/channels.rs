@@ -221,11 +221,61 @@ pub const M0: Channel = Channel::real("m0_nm", "N m", "motor torque", |s| s.m0_n
 /// Load torque.
 pub const M5: Channel = Channel::real("m5_nm", "N m", "load torque", |s| s.m5_nm);
 
+/// Internal force of pair 1 while it binds (not an FMU output).
+pub const BINDING1: Channel = Channel::real(
+    "binding1_n",
+    "N",
+    "internal force of pair 1 while it binds",
+    |s| s.binding1_n,
+);
+/// Internal force of pair 2 while it binds.
+pub const BINDING2: Channel = Channel::real(
+    "binding2_n",
+    "N",
+    "internal force of pair 2 while it binds",
+    |s| s.binding2_n,
+);
+/// Interference of pair 1's two contacts while it binds.
+pub const INTERFERENCE1: Channel = Channel::real(
+    "interference1_m",
+    "m",
+    "interference of pair 1 while it binds",
+    |s| s.interference1_m,
+);
+/// Interference of pair 2's two contacts while it binds.
+pub const INTERFERENCE2: Channel = Channel::real(
+    "interference2_m",
+    "m",
+    "interference of pair 2 while it binds",
+    |s| s.interference2_m,
+);
+
 /// Every channel, in the column order of `timeseries.csv` (the FMU's value
 /// references follow its own declaration order).
 pub static CHANNELS: &[Channel] = &[
-    T, THETA0, THETA5, OMEGA0, OMEGA5, LTE, LTE_ARCSEC, TE1, TE2, F1, F2, K1, K2, E1, E2, CONTACT1,
-    CONTACT2, M0, M5,
+    T,
+    THETA0,
+    THETA5,
+    OMEGA0,
+    OMEGA5,
+    LTE,
+    LTE_ARCSEC,
+    TE1,
+    TE2,
+    F1,
+    F2,
+    K1,
+    K2,
+    E1,
+    E2,
+    CONTACT1,
+    CONTACT2,
+    M0,
+    M5,
+    BINDING1,
+    BINDING2,
+    INTERFERENCE1,
+    INTERFERENCE2,
 ];
 
 /// The channel called `name`.

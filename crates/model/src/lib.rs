@@ -16,6 +16,7 @@
 //! - [`channels`]: the output quantities of a [`Sample`], declared once for the
 //!   CSV, the plots and the FMU outputs.
 
+pub mod binding;
 pub mod channels;
 pub mod integrator;
 pub mod layout;

@@ -489,6 +489,34 @@ impl MeshModel {
         -self.pressing_approach(self.back_slots(pos), -force)
     }
 
+    /// The normal backlash at which this pair's errors leave free play at
+    /// every mesh position (m), 0 when any backlash does: the largest
+    /// `-(min_k e_k + min_j e'_j)` over the slots carrying stiffness, the
+    /// drive and the back slots that would touch first, swept over a hunting
+    /// period (every pinion tooth against every wheel tooth) at 64 points a
+    /// mesh cycle. Rigid bodies, no load: the geometry of the errors alone.
+    pub fn unbinding_backlash(&self, teeth: [u32; 2]) -> f64 {
+        const PER_CYCLE: u64 = 64;
+        let hunting = u64::from(teeth[0] / gcd(teeth[0], teeth[1]) * teeth[1]);
+        let pitch = std::f64::consts::TAU / f64::from(teeth[0]);
+        let smallest = |(k, e, n): SlotValues| {
+            (0..n)
+                .filter(|&j| k[j] > 0.0)
+                .map(|j| e[j])
+                .fold(f64::INFINITY, f64::min)
+        };
+        let mut worst = 0.0f64;
+        for i in 0..hunting * PER_CYCLE {
+            let theta = pitch * i as f64 / PER_CYCLE as f64;
+            let pos = self.positions(theta, 0.0);
+            let play = smallest(self.drive_slots(pos.drive)) + smallest(self.back_slots(pos.back));
+            if play.is_finite() {
+                worst = worst.max(-play);
+            }
+        }
+        worst
+    }
+
     /// Each side's spring part, pressing stiffness and elastic energy
     /// (static, no damping) at `pos` for approaches `delta`: `(F, K, V)` with
     /// `F' <= 0` on the back side.
@@ -503,6 +531,11 @@ impl MeshModel {
             back: (-back.force, back.stiffness, back.energy),
         }
     }
+}
+
+/// Greatest common divisor.
+fn gcd(a: u32, b: u32) -> u32 {
+    if b == 0 { a } else { gcd(b, a % b) }
 }
 
 /// Spring and damping parts combined so that damping never exceeds the spring

@@ -80,6 +80,19 @@ pub struct Metrics {
     pub pair2_both_flanks: f64,
     /// Changes of pair 2's sampled contact state per second of window.
     pub pair2_contact_changes_per_s: f64,
+    /// Fraction of the window's samples with pair 1 binding: both sides
+    /// carrying force at once, pressing against each other.
+    pub pair1_binding_share: f64,
+    /// Largest interference of pair 1's two contacts at a sample (m).
+    pub pair1_max_interference_m: f64,
+    /// Largest internal force `min(F, -F')` of pair 1 at a sample (N).
+    pub pair1_max_binding_force_n: f64,
+    /// Fraction with pair 2 binding.
+    pub pair2_binding_share: f64,
+    /// Largest interference of pair 2 (m).
+    pub pair2_max_interference_m: f64,
+    /// Largest internal force of pair 2 (N).
+    pub pair2_max_binding_force_n: f64,
 }
 
 impl Metrics {
@@ -170,6 +183,26 @@ pub struct Accumulator<'a> {
     last: Option<(f64, f64)>,
     max_abs_force: [f64; 2],
     contacts: [ContactCounts; 2],
+    binding: [Binding; 2],
+}
+
+/// How one pair bound over a window, gathered sample by sample.
+#[derive(Debug, Clone, Copy, Default)]
+struct Binding {
+    /// Samples with an internal force.
+    samples: u64,
+    /// Largest interference (m).
+    interference: f64,
+    /// Largest internal force (N).
+    force: f64,
+}
+
+impl Binding {
+    fn push(&mut self, force: f64, interference: f64) {
+        self.samples += u64::from(force > 0.0);
+        self.force = self.force.max(force);
+        self.interference = self.interference.max(interference);
+    }
 }
 
 impl<'a> Accumulator<'a> {
@@ -183,6 +216,7 @@ impl<'a> Accumulator<'a> {
             last: None,
             max_abs_force: [0.0; 2],
             contacts: Default::default(),
+            binding: Default::default(),
         }
     }
 
@@ -201,6 +235,8 @@ impl<'a> Accumulator<'a> {
         }
         self.contacts[0].push(s.contact1);
         self.contacts[1].push(s.contact2);
+        self.binding[0].push(s.binding1_n, s.interference1_m);
+        self.binding[1].push(s.binding2_n, s.interference2_m);
     }
 
     /// The window's LTE so far (rad), e.g. for its spectrum.
@@ -281,6 +317,12 @@ impl<'a> Accumulator<'a> {
             pair2_back_flank: pair2.back_flank,
             pair2_both_flanks: pair2.both_flanks,
             pair2_contact_changes_per_s: pair2.changes_per_s,
+            pair1_binding_share: self.binding[0].samples as f64 / lte.len() as f64,
+            pair1_max_interference_m: self.binding[0].interference,
+            pair1_max_binding_force_n: self.binding[0].force,
+            pair2_binding_share: self.binding[1].samples as f64 / lte.len() as f64,
+            pair2_max_interference_m: self.binding[1].interference,
+            pair2_max_binding_force_n: self.binding[1].force,
         })
     }
 }

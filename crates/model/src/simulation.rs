@@ -145,6 +145,15 @@ pub struct Sample {
     pub m0_nm: f64,
     /// Load torque (N m).
     pub m5_nm: f64,
+    /// Internal force of pair 1 while it binds, `min(F, -F')` (N; 0 unless
+    /// both sides carry force).
+    pub binding1_n: f64,
+    /// Of pair 2 (N).
+    pub binding2_n: f64,
+    /// Overlap pair 1's two contacts take up while it binds (m).
+    pub interference1_m: f64,
+    /// Of pair 2 (m).
+    pub interference2_m: f64,
 }
 
 impl Simulation {
@@ -317,5 +326,9 @@ pub fn sample_of(p: &DriveParams, t: f64, y: &State, inputs: &Inputs) -> Sample 
         contact2: branches[1].contact(),
         m0_nm: o.motor_torque,
         m5_nm: o.load_torque,
+        binding1_n: o.meshes[0].binding_force(),
+        binding2_n: o.meshes[1].binding_force(),
+        interference1_m: o.meshes[0].interference,
+        interference2_m: o.meshes[1].interference,
     }
 }
