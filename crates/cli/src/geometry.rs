@@ -47,6 +47,11 @@ struct PairReport<'a> {
     #[serde(flatten)]
     geometry: &'a PairGeometry,
     normal_backlash_m: f64,
+    /// Normal tooth thinning of pinion and wheel that makes the backlash (m).
+    thinning_m: [f64; 2],
+    /// The back flanks' roll constant C: back roll position = C - drive roll
+    /// position, tooth by tooth (m).
+    back_roll_constant_m: f64,
 }
 
 #[derive(Serialize)]
@@ -81,6 +86,8 @@ pub fn run(args: &GeometryArgs) -> Result<String, String> {
                     wheel_gear: 2 * i + 2,
                     geometry,
                     normal_backlash_m: drive.normal_backlash[i],
+                    thinning_m: [drive.thinning[i].pinion, drive.thinning[i].wheel],
+                    back_roll_constant_m: drive.maps[i].back_roll_constant(),
                 })
                 .collect(),
             gears: drive
@@ -160,6 +167,20 @@ fn text(name: &str, description: &str, drive: &DriveGeometry) -> String {
             "  {:<38} {:>12.3} um",
             "normal backlash",
             drive.normal_backlash[i] * UM
+        );
+        let thinning = &drive.thinning[i];
+        let _ = writeln!(
+            out,
+            "  {:<38} {:>12.3} um pinion, {:.3} um wheel",
+            "tooth thinning (normal)",
+            thinning.pinion * UM,
+            thinning.wheel * UM
+        );
+        let _ = writeln!(
+            out,
+            "  {:<38} {:>12.6} mm",
+            "back roll constant C",
+            drive.maps[i].back_roll_constant() * MM
         );
         gear_lines(&mut out, "pinion", &p.pinion);
         gear_lines(&mut out, "wheel", &p.wheel);

@@ -72,6 +72,9 @@ struct Summary {
     model: spurdyn_stiffness::StiffnessModel,
     /// The PEM's contact term (`mesh.hertz`), with its design force for the strip.
     hertz: spurdyn_stiffness::Hertz,
+    /// Every choice the numbers were computed with: model, contact and
+    /// foundation terms, modulus convention, the bodies' inner radii, smoothing.
+    terms: spurdyn_scenario::StiffnessTerms,
     contact_ratio: f64,
     base_pitch_m: f64,
     entry_smoothing_ramp_m: f64,
@@ -218,6 +221,7 @@ fn summarize(
         pair: args.pair,
         model: stiffness.mesh.model,
         hertz: stiffness.pem.contact.model(),
+        terms: stiffness.terms,
         contact_ratio: pair.contact_ratio,
         base_pitch_m: pair.base_pitch,
         entry_smoothing_ramp_m: stiffness.mesh.ramp(),

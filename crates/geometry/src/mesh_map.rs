@@ -86,8 +86,11 @@ impl std::ops::Deref for ActiveSlots {
 pub struct MeshMap {
     teeth_pinion: u32,
     teeth_wheel: u32,
+    #[serde(rename = "base_pitch_m")]
     base_pitch: f64,
+    #[serde(rename = "contact_start_m")]
     contact_start: f64,
+    #[serde(rename = "contact_end_m")]
     contact_end: f64,
     /// Initial mesh phase u0 in cycles (u0 / pb).
     phase_cycles: f64,

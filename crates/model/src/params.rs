@@ -9,7 +9,7 @@
 use std::f64::consts::{PI, TAU};
 
 use serde::Serialize;
-use spurdyn_scenario::DriveGeometry;
+use spurdyn_scenario::{DriveGeometry, StiffnessTerms};
 pub use spurdyn_scenario::resolved::Load;
 pub use spurdyn_scenario::resolved::Shaping;
 use spurdyn_scenario::resolved::{DriveLaw, ResolvedDrive, TorqueLimit};
@@ -181,6 +181,9 @@ pub struct DriveParams {
     pub characteristic_frequencies_hz: CharacteristicFrequencies,
     /// The geometry the parameters came from (pairs, gears, phases).
     pub geometry: DriveGeometry,
+    /// The terms each pair's mesh stiffness was computed with (model,
+    /// contact, foundation, modulus convention, smoothing).
+    pub stiffness_terms: [StiffnessTerms; 2],
     /// The largest torque at the load the mesh model holds: where a pair's
     /// static deflection reaches one module (inputs beyond it are refused).
     #[serde(skip)]
@@ -196,6 +199,7 @@ impl DriveParams {
         let ResolvedDrive {
             geometry,
             stiffness,
+            stiffness_terms,
             errors_shown,
             motor_inertia,
             load_inertia,
@@ -302,6 +306,7 @@ impl DriveParams {
             reflected_inertia,
             characteristic_frequencies_hz: CharacteristicFrequencies::new(speed_rev_s, teeth),
             geometry,
+            stiffness_terms,
             torque_limit,
         }
     }

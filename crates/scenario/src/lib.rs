@@ -36,5 +36,5 @@ pub use error::ScenarioError;
 pub use format::Scenario;
 pub use merge::ROOT_PRESET;
 pub use presets::{PRESETS, preset_text};
-pub use resolve::{DriveGeometry, PairStiffness, ResolvedGear};
+pub use resolve::{DriveGeometry, PairStiffness, ResolvedGear, StiffnessTerms};
 pub use resolved::ResolvedDrive;

@@ -403,6 +403,24 @@ pub struct PairStiffness {
     pub pem: PemPair,
     /// ISO 6336-1 method B figures (the model of `iso6336`, the reference of all).
     pub iso: IsoStiffness,
+    /// Which terms produced these numbers.
+    pub terms: StiffnessTerms,
+}
+
+/// The choices a pair's stiffness was computed with, reported beside its
+/// numbers (`params --json`, `stiffness --json`) so a figure says which
+/// contact and foundation terms made it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StiffnessTerms {
+    /// The mesh stiffness model (`mesh.stiffness_model`).
+    pub model: StiffnessModel,
+    /// The potential-energy model's options: modulus convention, the bodies'
+    /// inner radii, the contact term (`mesh.hertz`) and the foundation fit
+    /// (`mesh.foundation`).
+    #[serde(flatten)]
+    pub pem: PemOptions,
+    /// The entry/exit smoothing ramp, in base pitches (`mesh.entry_smoothing`).
+    pub entry_smoothing: f64,
 }
 
 impl Scenario {
@@ -498,6 +516,15 @@ impl Scenario {
                 message: e.to_string(),
             })
         })?;
-        Ok(PairStiffness { mesh, pem, iso })
+        Ok(PairStiffness {
+            mesh,
+            pem,
+            iso,
+            terms: StiffnessTerms {
+                model: self.mesh.stiffness_model,
+                pem: options,
+                entry_smoothing: smoothing,
+            },
+        })
     }
 }

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use spurdyn_stiffness::MeshStiffness;
 
 use crate::format::{DriveSpec, LoadTorqueSpec, PhaseReference, ShaftSpec, ShapingSpec};
-use crate::resolve::{DriveGeometry, mm};
+use crate::resolve::{DriveGeometry, StiffnessTerms, mm};
 use crate::{Scenario, ScenarioError};
 
 /// How the mesh sees the errors of the slots in contact.
@@ -252,6 +252,8 @@ pub struct ResolvedDrive {
     pub geometry: DriveGeometry,
     /// The mesh stiffness of each pair, of the scenario's model.
     pub stiffness: [MeshStiffness; 2],
+    /// The terms each pair's stiffness was computed with.
+    pub stiffness_terms: [StiffnessTerms; 2],
     /// Which errors of gears 1-4 the meshes see.
     pub errors_shown: [ErrorsShown; 4],
     /// Motor rotor inertia J0 (kg m^2).
@@ -320,10 +322,12 @@ impl Scenario {
     /// the key at fault and where it was written.
     pub fn resolve(&self) -> Result<ResolvedDrive, ScenarioError> {
         let geometry = self.geometry()?;
-        let stiffness = [
-            self.pair_stiffness(&geometry, 0)?.mesh,
-            self.pair_stiffness(&geometry, 1)?.mesh,
+        let [first, second] = [
+            self.pair_stiffness(&geometry, 0)?,
+            self.pair_stiffness(&geometry, 1)?,
         ];
+        let stiffness_terms = [first.terms, second.terms];
+        let stiffness = [first.mesh, second.mesh];
         let errors_shown =
             [&self.gear1, &self.gear2, &self.gear3, &self.gear4].map(|g| ErrorsShown {
                 profile: g.enable_profile_error,
@@ -445,6 +449,7 @@ impl Scenario {
         Ok(ResolvedDrive {
             geometry,
             stiffness,
+            stiffness_terms,
             errors_shown,
             motor_inertia: self.motor.inertia_kg_m2,
             load_inertia: self.load.inertia_kg_m2,
