@@ -54,7 +54,7 @@ from matplotlib.path import Path
 from scipy.optimize import brentq
 
 from conftest import spurdyn
-from gearprofile import Gear, inv
+from gearprofile import Gear
 
 # The sweep: FRACTIONS equal steps through one base pitch from u = 0, and two
 # positions in each of a few mesh cycles further on (N base pitches from
@@ -65,8 +65,9 @@ CYCLE_FRACTIONS = (0.137, 0.611)
 
 
 def cycles(zp, zw):
-    """The further mesh cycles N: the next, the last and first of the pinion's
-    second turn, and the wheel's."""
+    """The further mesh cycles N: the next one, the pinion's last before its
+    labels wrap and one in its second turn, the wheel's last and one in its
+    second turn."""
     return (1, zp - 1, zp + 3, zw - 1, zw + 2)
 
 
@@ -101,29 +102,6 @@ def geometry(edits):
         out = subprocess.run(command, check=True, capture_output=True, text=True)
         _REPORTS[edits] = json.loads(out.stdout)
     return _REPORTS[edits]
-
-
-def thinning_and_roll_constant(pair):
-    """Development fallback until spurdyn reports them: the per-gear normal
-    thinning and C of MODEL.md 6b by the convention of the brief."""
-    if "thinning_m" in pair and "back_roll_constant_m" in pair:
-        return list(pair["thinning_m"]), pair["back_roll_constant_m"]
-    alpha = pair["design"]["pressure_angle_rad"]
-    alpha_w = pair["working_pressure_angle_rad"]
-    m = pair["design"]["module_m"]
-    gears = [pair["pinion"], pair["wheel"]]
-    full = [m * (np.pi / 2 + 2 * g["profile_shift"] * np.tan(alpha)) for g in gears]
-    working = [g["base_radius_m"] / np.cos(alpha_w) for g in gears]
-    thick = [
-        2 * rw * (t / (2 * g["pitch_radius_m"]) + inv(alpha) - inv(alpha_w))
-        for rw, t, g in zip(working, full, gears)
-    ]
-    pitch = 2 * np.pi * working[0] / gears[0]["teeth"]
-    free = (pitch - thick[0] - thick[1]) * np.cos(alpha_w)
-    share = (pair["normal_backlash_m"] - free) / 2
-    t_p = full[0] - share / np.cos(alpha)
-    rb = gears[0]["base_radius_m"]
-    return [share, share], t_p * np.cos(alpha) + 2 * rb * (inv(alpha) + alpha_w)
 
 
 def thinned(gear, thinning):
@@ -282,8 +260,11 @@ class Mesh:
 
     def __init__(self, report, index):
         pair = report["pairs"][index]
-        thinning, self.roll_constant = thinning_and_roll_constant(pair)
+        # What spurdyn says: each gear's normal thinning (its full, rack-cut
+        # tooth less this along the line of action), and C.
+        thinning = pair["thinning_m"]
         self.thinning = thinning
+        self.roll_constant = pair["back_roll_constant_m"]
         self.full = (Gear.from_report(report, index, "pinion"), Gear.from_report(report, index, "wheel"))
         self.pinion = thinned(self.full[0], thinning[0])
         self.wheel = thinned(self.full[1], thinning[1])
@@ -527,15 +508,17 @@ def test_the_back_slots_partners_roll_positions_and_free_play_are_the_outlines(m
     # The sweep saw the back side in single and in double contact.
     assert counts == {1, 2}, counts
     measured = ", ".join(f"{k} {v:.2g}" for k, v in worst.items())
-    # Measured on the three cases, roll positions in base pitches, lengths in
-    # m: s' against C - s_n 2.3e-14 / 8.5e-14 / 1.6e-14 (pair 1 / pair 2 /
-    # shifted), the wheel's foot likewise; the gap against the normal backlash
-    # 3.7e-17 / 1.4e-16 / 1.1e-17 m; the common normal's angle to the back line
-    # below 3e-12 rad and the pinion's foot within 3e-17 m of it; the flanks
-    # closed by turning the wheel through the gap to 2e-16 m. All round-off of
-    # coordinates of up to a = 94.5 mm; the bounds leave room for C and the
-    # thinning computed otherwise, a million times below a micrometre's
-    # effect.
+    # Measured, in the order of CASES (pair 1 / pair 2 / pair 2 share 0.8 /
+    # shifted): s' against C - s_n 2.3e-14 / 8.5e-14 / 4.8e-14 / 1.6e-14 pb
+    # (the wheel's foot against C - s_n + j_n likewise, below 1e-13 pb); the
+    # gap against the normal backlash 2.7e-17 / 1.4e-16 / 1.4e-16 / 1.1e-17 m;
+    # the common normal's angle to the back line below 3e-12 rad and the
+    # pinion's foot within 3e-17 m of it; the flanks closed by turning the
+    # wheel through the gap to 2.2e-16 m. All of it is round-off of
+    # coordinates of up to a = 94.5 mm. The bounds leave room for C and the
+    # thinning computed another way and are still far below any slipped term:
+    # the wheel's thinning taken for the pinion's moves C by 4e-3 pb in the
+    # share-0.8 case, the full-thickness C by 7e-3 pb in pair 1.
     assert worst["roll"] < 1e-10, measured
     assert worst["wheel foot"] < 1e-10, measured
     assert worst["play"] < 1e-13, measured
@@ -561,7 +544,8 @@ def test_the_drive_side_placement_is_section_3s_mesh_map(mesh):
                 drive_partner = predicted[n][3]
                 assert m == drive_partner, f"u = {u / mesh.pb:.4f} pb: pinion tooth {n} drives {m}, not {drive_partner}"
                 worst_gap = max(worst_gap, abs(gap))
-    # Measured: 1.4e-14 / 9.8e-14 / 2.2e-14 pb and 3e-17 / 2e-16 / 2e-17 m.
+    # Measured: 1.4e-14 / 9.8e-14 / 5.9e-14 / 2.2e-14 pb and 2e-17 / 2e-16 /
+    # 1.6e-16 / 2.1e-17 m.
     assert worst_s < 1e-10, f"drive flanks' roll positions off by {worst_s:.2g} pb"
     assert worst_gap < 1e-13, f"drive flanks apart by {worst_gap:.2g} m"
 
@@ -579,7 +563,7 @@ def test_turning_the_wheel_through_the_play_closes_every_back_slot_at_once(mesh)
         for s, _, gap in mesh.drive_slots(u, mesh.backlash).values():
             if mesh.s_a <= s <= mesh.s_e:
                 worst_drive = max(worst_drive, abs(gap - mesh.backlash))
-    # Measured: below 2e-16 m on both sides.
+    # Measured: below 1.4e-16 m on both sides, in every case.
     assert worst_back < 1e-13, f"back flanks apart by {worst_back:.2g} m"
     assert worst_drive < 1e-13, f"drive flanks' play off by {worst_drive:.2g} m"
 

@@ -649,6 +649,10 @@ mod tests {
                 contact2: 1,
                 m0_nm: 0.0,
                 m5_nm: 0.0,
+                binding1_n: 0.0,
+                binding2_n: 0.0,
+                interference1_m: 0.0,
+                interference2_m: 0.0,
             });
         }
         let lte = traces.lte.points();

@@ -5,7 +5,7 @@ use std::fmt::Write;
 use clap::Args;
 use serde::Serialize;
 use spurdyn_model::DriveParams;
-use spurdyn_model::modes::COORDINATES;
+use spurdyn_model::modes::{COORDINATES, Flanks};
 
 use crate::ScenarioArgs;
 
@@ -17,6 +17,34 @@ pub struct ModesArgs {
     /// Print JSON instead of text.
     #[arg(long)]
     json: bool,
+    /// The flanks pair 1 is linearised on: its drive flanks (a forward load),
+    /// its back flanks (a reversed one) or both (a binding pair).
+    #[arg(long, value_enum, default_value_t = FlanksArg::Drive)]
+    pair1_flanks: FlanksArg,
+    /// The flanks pair 2 is linearised on.
+    #[arg(long, value_enum, default_value_t = FlanksArg::Drive)]
+    pair2_flanks: FlanksArg,
+}
+
+/// A contact state to linearise a mesh about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum FlanksArg {
+    /// The drive flanks.
+    Drive,
+    /// The back flanks.
+    Back,
+    /// Both flanks at once.
+    Both,
+}
+
+impl FlanksArg {
+    fn flanks(self) -> Flanks {
+        match self {
+            FlanksArg::Drive => Flanks::Drive,
+            FlanksArg::Back => Flanks::Back,
+            FlanksArg::Both => Flanks::Both,
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -34,7 +62,8 @@ struct ModeReport {
 pub fn run(args: &ModesArgs) -> Result<String, String> {
     let scenario = args.scenario.load()?;
     let p = DriveParams::new(scenario.resolve().map_err(|e| e.to_string())?);
-    let modes = p.modes().map_err(|e| e.to_string())?;
+    let flanks = [args.pair1_flanks.flanks(), args.pair2_flanks.flanks()];
+    let modes = p.modes_about(flanks).map_err(|e| e.to_string())?;
     let mass = p.linearized().mass;
     let reports: Vec<ModeReport> = modes
         .iter()
@@ -64,8 +93,10 @@ pub fn run(args: &ModesArgs) -> Result<String, String> {
         return crate::to_json(&reports);
     }
     let mut out = format!(
-        "natural modes of {} (linearised at mean mesh stiffness)\n",
-        args.scenario.scenario
+        "natural modes of {} (linearised at mean mesh stiffness, pair 1 on its {} flanks, pair 2 on its {})\n",
+        args.scenario.scenario,
+        format!("{:?}", flanks[0]).to_lowercase(),
+        format!("{:?}", flanks[1]).to_lowercase(),
     );
     for r in &reports {
         let _ = writeln!(

@@ -357,7 +357,7 @@ fn simulate_and_static_write_the_same_layout() {
         let header = csv.lines().next().unwrap();
         assert_eq!(
             header,
-            "t_s,theta0_rad,theta5_rad,omega0_rad_s,omega5_rad_s,lte_rad,te1_m,te2_m,f1_n,f2_n,k1_n_per_m,k2_n_per_m,e1_m,e2_m,contact1,contact2,m0_nm,m5_nm"
+            "t_s,theta0_rad,theta5_rad,omega0_rad_s,omega5_rad_s,lte_rad,te1_m,te2_m,f1_n,f2_n,k1_n_per_m,k2_n_per_m,e1_m,e2_m,contact1,contact2,m0_nm,m5_nm,binding1_n,binding2_n,interference1_m,interference2_m"
         );
         assert_eq!(
             csv.lines().count(),

@@ -174,7 +174,7 @@ pub const TE2: Channel = Channel::real("te2_m", "m", "TE of pair 2", |s| s.te2_m
 /// Mesh force of pair 1.
 pub const F1: Channel = Channel::real("f1_n", "N", "mesh force of pair 1", |s| s.f1_n).output(
     "mesh_force1",
-    "Mesh force of pair 1 along the line of action (> 0 drive flank)",
+    "Net mesh force of pair 1 on the wheel's rotation, drive plus back flanks (> 0 drive)",
 );
 /// Mesh force of pair 2.
 pub const F2: Channel = Channel::real("f2_n", "N", "mesh force of pair 2", |s| s.f2_n)
@@ -358,6 +358,10 @@ mod tests {
             contact2: 16,
             m0_nm: 17.0,
             m5_nm: 18.0,
+            binding1_n: 19.0,
+            binding2_n: 20.0,
+            interference1_m: 21.0,
+            interference2_m: 22.0,
         }
     }
 
@@ -407,7 +411,7 @@ mod tests {
         }
         // Columns in the fields' declaration order, each value once.
         let values: Vec<f64> = csv_columns().map(|c| read(c, &s)).collect();
-        assert_eq!(values, (1..=18).map(f64::from).collect::<Vec<_>>());
+        assert_eq!(values, (1..=22).map(f64::from).collect::<Vec<_>>());
     }
 
     #[test]
@@ -421,10 +425,11 @@ mod tests {
 
     #[test]
     fn the_csv_header_is_the_column_names() {
-        // As timeseries.csv has always been headed.
+        // As timeseries.csv has been headed, with the binding columns of the
+        // two-sided mesh last.
         assert_eq!(
             csv_header(),
-            "t_s,theta0_rad,theta5_rad,omega0_rad_s,omega5_rad_s,lte_rad,te1_m,te2_m,f1_n,f2_n,k1_n_per_m,k2_n_per_m,e1_m,e2_m,contact1,contact2,m0_nm,m5_nm"
+            "t_s,theta0_rad,theta5_rad,omega0_rad_s,omega5_rad_s,lte_rad,te1_m,te2_m,f1_n,f2_n,k1_n_per_m,k2_n_per_m,e1_m,e2_m,contact1,contact2,m0_nm,m5_nm,binding1_n,binding2_n,interference1_m,interference2_m"
         );
         let names: Vec<_> = csv_columns().map(|c| c.name).collect();
         assert_eq!(csv_header(), names.join(","));

@@ -388,6 +388,12 @@ mod tests {
                     contact2,
                     m0_nm: 0.0,
                     m5_nm: 0.0,
+                    // A binding pair (both flanks) presses with 1 N per
+                    // millisecond of the run, over 1 nm per millisecond.
+                    binding1_n: if contact1 == 2 { k as f64 } else { 0.0 },
+                    binding2_n: if contact2 == 2 { k as f64 } else { 0.0 },
+                    interference1_m: if contact1 == 2 { k as f64 * 1e-9 } else { 0.0 },
+                    interference2_m: if contact2 == 2 { k as f64 * 1e-9 } else { 0.0 },
                 }
             })
             .collect()
@@ -435,6 +441,19 @@ mod tests {
             [1.0, 0.0, 0.0, 0.0]
         );
         assert_eq!(m.pair2_contact_changes_per_s, 0.0);
+        // Pair 1 binds at samples 8 and 9 (internal force k N, interference
+        // k nm): 2 of 11, largest at sample 9; pair 2 never.
+        assert_eq!(m.pair1_binding_share, 2.0 / 11.0);
+        assert_eq!(m.pair1_max_binding_force_n, 9.0);
+        assert_eq!(m.pair1_max_interference_m, 9.0 * 1e-9);
+        assert_eq!(
+            [
+                m.pair2_binding_share,
+                m.pair2_max_binding_force_n,
+                m.pair2_max_interference_m
+            ],
+            [0.0; 3]
+        );
         // A monotonic LTE has no maxima.
         assert_eq!(m.lte_fluctuations, 0);
         assert_eq!(m.fluctuation_prominence_arcsec, 2.0);
@@ -563,18 +582,16 @@ mod tests {
     #[test]
     fn streamed_metrics_of_a_real_run_equal_the_in_memory_ones_bit_for_bit() {
         // Two seconds of the paper drive by the fast integrator, each sample
-        // pushed as it is made and dropped. The expected values are the
-        // summary.json that the implementation holding every sample in
-        // memory wrote for `spurdyn simulate --scenario paper-baseline
-        // --t-end 2 --integrator fast` (serde_json prints f64 exactly), on
-        // the drive of that time: Sainsot's foundation term, the default then.
+        // pushed as it is made and dropped, against the same run's samples
+        // kept whole and reduced here directly: the window's LTE through the
+        // signal functions, the contact shares and binding figures counted.
+        // (The pins this test once held were the summary.json of an
+        // implementation that kept every sample; that model, one-sided, is
+        // gone.)
         let p = std::sync::Arc::new(DriveParams::new(
             Scenario::load(
                 "paper-baseline",
-                &[
-                    spurdyn_scenario::Edit::new("run.t_end_s", 2.0),
-                    spurdyn_scenario::Edit::new("mesh.foundation", "sainsot"),
-                ],
+                &[spurdyn_scenario::Edit::new("run.t_end_s", 2.0)],
             )
             .and_then(|s| s.resolve())
             .unwrap(),
@@ -582,55 +599,41 @@ mod tests {
         let mut sim = crate::Simulation::new(p.clone(), crate::IntegratorKind::Fast);
         let mut acc = Accumulator::new(&p, p.settle, p.t_end);
         let n = (p.t_end * p.output_rate).round() as u64;
+        let mut kept = Vec::new();
         for k in 0..=n {
             sim.advance_to(k as f64 / p.output_rate).unwrap();
-            acc.push(&sim.sample());
+            let sample = sim.sample();
+            acc.push(&sample);
+            if sample.t_s >= p.settle {
+                kept.push(sample);
+            }
         }
         assert_eq!(acc.window_lte().len(), 1001);
         let m = acc.metrics(p.output_rate).unwrap();
-        assert_eq!(m.lte_pp_rad, 0.00048166090642032396);
-        assert_eq!(m.lte_rms_rad, 0.00014106926835532878);
-        assert_eq!(m.lte_mean_rad, -0.00018253640934075857);
-        assert_eq!(m.lte_fluctuations, 1);
-        assert_eq!(m.window_output_revolutions, 0.00998982259929147);
-        assert_eq!(m.peak("f_mesh1"), Some(6.687150608680262e-07));
-        assert_eq!(m.peak("f_mesh2"), Some(3.0097693677768054e-06));
-        assert_eq!(
-            m.max_abs_mesh_force_n,
-            [27.295685375955653, 31.733473149289075]
-        );
-        assert_eq!(
-            [
-                m.pair1_drive_flank,
-                m.pair1_separated,
-                m.pair1_back_flank,
-                m.pair1_both_flanks,
-                m.pair1_contact_changes_per_s
-            ],
-            [
-                0.24275724275724275,
-                0.3336663336663337,
-                0.13786213786213786,
-                0.2857142857142857,
-                59.0
-            ]
-        );
-        assert_eq!(
-            [
-                m.pair2_drive_flank,
-                m.pair2_separated,
-                m.pair2_back_flank,
-                m.pair2_both_flanks,
-                m.pair2_contact_changes_per_s
-            ],
-            [
-                0.3646353646353646,
-                0.4305694305694306,
-                0.2047952047952048,
-                0.0,
-                15.0
-            ]
-        );
+        let lte: Vec<f64> = kept.iter().map(|s| s.lte_rad).collect();
+        assert_eq!(m.lte_pp_rad, peak_to_peak(&lte).unwrap());
+        assert_eq!(m.lte_rms_rad, rms(&lte).unwrap());
+        assert_eq!(m.lte_mean_rad, lte.iter().sum::<f64>() / lte.len() as f64);
+        let count = |f: &dyn Fn(&Sample) -> bool| {
+            kept.iter().filter(|s| f(s)).count() as f64 / kept.len() as f64
+        };
+        assert_eq!(m.pair1_drive_flank, count(&|s| s.contact1 == 1));
+        assert_eq!(m.pair1_back_flank, count(&|s| s.contact1 == -1));
+        assert_eq!(m.pair1_both_flanks, count(&|s| s.contact1 == 2));
+        assert_eq!(m.pair2_separated, count(&|s| s.contact2 == 0));
+        assert_eq!(m.pair1_binding_share, count(&|s| s.binding1_n > 0.0));
+        let largest = |f: &dyn Fn(&Sample) -> f64| kept.iter().map(f).fold(0.0, f64::max);
+        assert_eq!(m.pair1_max_binding_force_n, largest(&|s| s.binding1_n));
+        assert_eq!(m.pair1_max_interference_m, largest(&|s| s.interference1_m));
+        assert_eq!(m.max_abs_mesh_force_n[1], largest(&|s| s.f2_n.abs()));
+        let changes = kept
+            .windows(2)
+            .filter(|w| w[0].contact1 != w[1].contact1)
+            .count();
+        let duration = kept.last().unwrap().t_s - kept[0].t_s;
+        assert_eq!(m.pair1_contact_changes_per_s, changes as f64 / duration);
+        // The preset binds on pair 1 and rattles: the figures are not trivial.
+        assert!(m.pair1_binding_share > 0.0 && m.pair1_contact_changes_per_s > 10.0);
         assert_eq!(
             m.unresolved_frequencies,
             ["f_in", "f_mid", "2f_mid", "f_out"]

@@ -9,10 +9,10 @@
 use std::f64::consts::{PI, TAU};
 
 use serde::Serialize;
-use spurdyn_scenario::{DriveGeometry, StiffnessTerms};
 pub use spurdyn_scenario::resolved::Load;
 pub use spurdyn_scenario::resolved::Shaping;
 use spurdyn_scenario::resolved::{DriveLaw, ResolvedDrive, TorqueLimit};
+use spurdyn_scenario::{DriveGeometry, StiffnessTerms};
 use spurdyn_stiffness::MeshStiffness;
 
 use crate::mesh::MeshModel;

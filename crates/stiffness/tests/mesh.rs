@@ -157,8 +157,8 @@ fn one_lookup_with_a_companion_gives_the_bits_of_two_separate_lookups() {
             for fraction in positions(2000) {
                 let (value, values) = mesh.at_with(fraction, &companion);
                 assert_eq!(value, mesh.at(fraction));
-                let slots = MeshMap::new(&p, 0.0, 0)
-                    .slots(MeshPosition { cycle: 3, fraction }, &Thinning::NONE);
+                let slots = MeshMap::new(&p, 0.0, 0, &Thinning::NONE)
+                    .slots(MeshPosition { cycle: 3, fraction });
                 for (k, slot) in slots.iter().enumerate() {
                     assert_eq!(values[k].to_bits(), companion.at(slot.position).to_bits());
                 }

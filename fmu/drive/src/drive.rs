@@ -300,7 +300,9 @@ fn write_outputs(simulation: &Simulation, values: &mut Values) {
 
 impl CoSimModel for DriveFmu {
     const MODEL_IDENTIFIER: &'static str = "SpurDynDrive";
-    const STATE_VERSION: u32 = 1;
+    /// 2: the two-sided mesh (a branch holds the back side's stretch, the
+    /// fast integrator's coupled block takes the cross-LOA bearings).
+    const STATE_VERSION: u32 = 2;
     type State = DriveState;
 
     fn info() -> ModelInfo {

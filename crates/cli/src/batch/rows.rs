@@ -69,6 +69,12 @@ const SCALARS: &[(&str, Scalar)] = &[
     ("pair2_contact_changes_per_s", |m| {
         m.pair2_contact_changes_per_s
     }),
+    ("pair1_binding_share", |m| m.pair1_binding_share),
+    ("pair1_max_binding_force_n", |m| m.pair1_max_binding_force_n),
+    ("pair1_max_interference_m", |m| m.pair1_max_interference_m),
+    ("pair2_binding_share", |m| m.pair2_binding_share),
+    ("pair2_max_binding_force_n", |m| m.pair2_max_binding_force_n),
+    ("pair2_max_interference_m", |m| m.pair2_max_interference_m),
 ];
 
 /// The metric columns, in order: [`SCALARS`], then `peak_<name>_rad` for
@@ -388,6 +394,12 @@ mod tests {
             pair2_back_flank: 19.0,
             pair2_both_flanks: 19.5,
             pair2_contact_changes_per_s: 20.0,
+            pair1_binding_share: 21.0,
+            pair1_max_interference_m: 22.0,
+            pair1_max_binding_force_n: 23.0,
+            pair2_binding_share: 24.0,
+            pair2_max_interference_m: 25.0,
+            pair2_max_binding_force_n: 26.0,
         };
         let json = serde_json::to_value(&m).unwrap();
         let row = Row::new(&Case::new("case-1".into(), vec![]), Ok(m.clone()));

@@ -48,12 +48,13 @@ fn every_kind() -> Vec<(&'static str, Table)> {
     let all_optional = r#"
         [gear1]
         body = { kind = "rim_web", rim_inner_diameter_mm = 3.0, hub_diameter_mm = 1.5, web_width_mm = 1.0, bore_diameter_mm = 1.0 }
-        errors = { kind = "iso1328", grade = 6, edition = "1995", extrapolate = true, profile_cycles = 2.0, profile_phase_deg = 1.0, index_phases_deg = [1.0] }
+        errors = { kind = "iso1328", grade = 6, edition = "1995", extrapolate = true, profile_cycles = 2.0, profile_phase_deg = 1.0, index_phases_deg = [1.0], back_profile_phase_deg = 2.0 }
         [gear2]
         body = { kind = "explicit", mass_kg = 0.01, inertia_kg_m2 = 1e-6 }
-        errors = { profile_phase_deg = 1.0, index_phases_deg = [1.0] }
+        errors = { profile_phase_deg = 1.0, index_phases_deg = [1.0], back_profile_slope_um = -3.0, back_profile_form_um = 4.0, back_profile_phase_deg = 2.0 }
         [pair1]
         centre_distance_mm = 13.5
+        thinning_pinion_share = 0.4
         grade = 6
         grade_edition = "1995"
         grade_extrapolate = true
