@@ -36,6 +36,18 @@ fn floor(x: f64) -> f64 {
     if t > x { t - 1.0 } else { t }
 }
 
+/// `x mod m` in `[0, m)`: by a 32-bit division where `x` fits one (every
+/// cycle count of a run shorter than 4e9 mesh cycles), a 64-bit one
+/// otherwise; the 64-bit division costs several times more, on a path
+/// the right-hand side takes four times per mesh.
+#[inline]
+fn modulo(x: i64, m: u32) -> u32 {
+    match u32::try_from(x) {
+        Ok(small) => small % m,
+        Err(_) => x.rem_euclid(i64::from(m)) as u32,
+    }
+}
+
 /// Where a pair is in its mesh cycle.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct MeshPosition {
@@ -152,28 +164,47 @@ impl MeshMap {
     /// sum: a model that integrates small deflections about a large rigid-body
     /// rotation passes the two parts and keeps the deflection's digits.
     pub fn position_offset(&self, reference: f64, offset: f64) -> MeshPosition {
-        self.cycles_at(reference, offset, 1.0, self.phase_cycles)
+        let (revolutions, within) = self.reduce(reference, offset);
+        self.cycles_at(revolutions, within, 1.0, self.phase_cycles)
     }
 
     /// The back side's position at pinion angle `reference + offset` (the
     /// two parts kept apart as in [`MeshMap::position_offset`]): it runs
     /// backwards, a cycle per base pitch of pinion rotation.
     pub fn back_position_offset(&self, reference: f64, offset: f64) -> MeshPosition {
-        self.cycles_at(reference, offset, -1.0, self.back_phase_cycles)
+        let (revolutions, within) = self.reduce(reference, offset);
+        self.cycles_at(revolutions, within, -1.0, self.back_phase_cycles)
     }
 
-    /// Cycle and fraction of `sense (reference + offset) z / 2 pi + phase`,
-    /// `sense` +1 (drive side) or -1 (back side).
+    /// Both sides' positions, `(drive, back)`, from one reduction of the angle.
     #[inline]
-    fn cycles_at(&self, reference: f64, offset: f64, sense: f64, phase: f64) -> MeshPosition {
-        let z = f64::from(self.teeth_pinion);
+    pub fn positions_offset(&self, reference: f64, offset: f64) -> (MeshPosition, MeshPosition) {
+        let (revolutions, within) = self.reduce(reference, offset);
+        (
+            self.cycles_at(revolutions, within, 1.0, self.phase_cycles),
+            self.cycles_at(revolutions, within, -1.0, self.back_phase_cycles),
+        )
+    }
+
+    /// Whole revolutions near `reference` and the angle within them,
+    /// `reference - revolutions 2 pi + offset`, with 2 pi carried to ~32
+    /// digits.
+    #[inline]
+    fn reduce(&self, reference: f64, offset: f64) -> (f64, f64) {
         // Any whole number of revolutions near the angle will do; floor(x + 1/2)
         // by truncation avoids a libm call in this hot path.
         let revolutions = floor(reference / TAU + 0.5);
-        // reference - revolutions * 2 pi, with 2 pi carried to ~32 digits; the fma
-        // forms the large product and difference with a single rounding.
+        // The fma forms the large product and difference with a single rounding.
         let remainder = (-revolutions).mul_add(TAU_LO, (-revolutions).mul_add(TAU, reference));
-        let cycles_in_revolution = sense * (remainder + offset) * z / TAU + phase;
+        (revolutions, remainder + offset)
+    }
+
+    /// Cycle and fraction of `sense (revolutions 2 pi + within) z / 2 pi +
+    /// phase`, `sense` +1 (drive side) or -1 (back side).
+    #[inline]
+    fn cycles_at(&self, revolutions: f64, within: f64, sense: f64, phase: f64) -> MeshPosition {
+        let z = f64::from(self.teeth_pinion);
+        let cycles_in_revolution = sense * within * z / TAU + phase;
         let whole = floor(cycles_in_revolution);
         let mut fraction = cycles_in_revolution - whole;
         let turns = sense as i64 * revolutions as i64;
@@ -224,9 +255,8 @@ impl MeshMap {
     pub fn teeth(&self, pos: MeshPosition) -> [(u32, u32); MAX_SLOTS] {
         // Tooth numbers of slot 0, then one fewer per slot with wrap-around (two
         // integer divisions per call instead of two per slot).
-        let mut pinion = pos.cycle.rem_euclid(i64::from(self.teeth_pinion)) as u32;
-        let mut wheel = (pos.cycle + i64::from(self.wheel_offset))
-            .rem_euclid(i64::from(self.teeth_wheel)) as u32;
+        let mut pinion = modulo(pos.cycle, self.teeth_pinion);
+        let mut wheel = modulo(pos.cycle + i64::from(self.wheel_offset), self.teeth_wheel);
         let mut out = [(0, 0); MAX_SLOTS];
         for slot in &mut out {
             *slot = (pinion, wheel);
@@ -249,9 +279,11 @@ impl MeshMap {
     /// z_w)`, one more per slot.
     #[inline]
     pub fn back_teeth(&self, pos: MeshPosition) -> [(u32, u32); MAX_SLOTS] {
-        let mut pinion = (-pos.cycle).rem_euclid(i64::from(self.teeth_pinion)) as u32;
-        let mut wheel = (1 - pos.cycle + i64::from(self.wheel_offset))
-            .rem_euclid(i64::from(self.teeth_wheel)) as u32;
+        let mut pinion = modulo(-pos.cycle, self.teeth_pinion);
+        let mut wheel = modulo(
+            1 - pos.cycle + i64::from(self.wheel_offset),
+            self.teeth_wheel,
+        );
         let mut out = [(0, 0); MAX_SLOTS];
         for slot in &mut out {
             *slot = (pinion, wheel);

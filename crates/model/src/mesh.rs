@@ -112,6 +112,7 @@ type SlotValues = ([f64; MAX_SLOTS], [f64; MAX_SLOTS], usize);
 
 /// The spring part of one side's law at one point, in the drive side's
 /// sense (compression and force >= 0).
+#[derive(Clone, Copy)]
 struct Spring {
     /// Spring force (N), >= 0.
     force: f64,
@@ -151,6 +152,16 @@ pub struct MeshModel {
     /// The same of the back flanks, along the back line.
     #[serde(skip)]
     back_profile: Companion,
+    /// A floor under `back_profile` at each back slot, by bin of the back
+    /// cycle fraction ([`FLOOR_BINS`] bins): with the teeth's index errors it
+    /// bounds every back slot's error from below, so a back side whose
+    /// approach cannot reach it is known to be free without reading the
+    /// tables. Exact: a free side is free either way.
+    #[serde(skip)]
+    back_floor: Vec<[f64; MAX_SLOTS]>,
+    /// Start and end of the path of contact and the base pitch (m).
+    #[serde(skip)]
+    path: [f64; 3],
     /// Index error by pinion tooth (m).
     #[serde(skip)]
     index_pinion: Vec<f64>,
@@ -175,6 +186,20 @@ pub struct MeshModel {
     /// cos 2 alpha')`; the drive line is y.
     #[serde(rename = "back_line_xy")]
     pub back_line: [f64; 2],
+}
+
+impl Spring {
+    /// A side with no slot pressing, its tables not read (its total and
+    /// weighted error, which only the drive side reports, left at 0).
+    const FREE: Self = Self {
+        force: 0.0,
+        stiffness: 0.0,
+        total: 0.0,
+        error: 0.0,
+        deepest: 0.0,
+        pressing: 0,
+        energy: 0.0,
+    };
 }
 
 impl MeshModel {
@@ -203,6 +228,8 @@ impl MeshModel {
             shown_or_zero(pe_p, errors.pinion.back_profile_at(s))
                 + shown_or_zero(pe_w, errors.wheel.back_profile_at(loa - s))
         });
+        let path = [pair.contact_start, pair.contact_end, pair.base_pitch];
+        let back_floor = floor_under(&back_profile, path);
         let index_table = |enabled: bool, table: &[f64]| {
             if enabled {
                 table.to_vec()
@@ -229,6 +256,8 @@ impl MeshModel {
             stiffness,
             profile,
             back_profile,
+            back_floor,
+            path,
             index_pinion: index_table(pinion_shown.index, &errors.pinion.index_by_tooth),
             index_wheel: index_table(wheel_shown.index, &errors.wheel.index_by_tooth),
             beta: geometry.normal_backlash[index] / 2.0,
@@ -249,10 +278,8 @@ impl MeshModel {
     /// kept apart, see [`MeshMap::position_offset`]).
     #[inline]
     pub fn positions(&self, reference: f64, offset: f64) -> Sides<MeshPosition> {
-        Sides {
-            drive: self.map.position_offset(reference, offset),
-            back: self.map.back_position_offset(reference, offset),
-        }
+        let (drive, back) = self.map.positions_offset(reference, offset);
+        Sides { drive, back }
     }
 
     /// Per-slot stiffness and composite error of the drive slots at `pos`,
@@ -334,13 +361,42 @@ impl MeshModel {
     }
 
     /// Both sides' springs at `pos` for approaches `delta`, each in the drive
-    /// side's sense.
+    /// side's sense. The back side's tables are read only where a back slot
+    /// may press (see `back_floor`): most of the time it is far from it.
     #[inline]
     fn springs(&self, pos: Sides<MeshPosition>, delta: Sides<f64>) -> Sides<Spring> {
+        let back = if self.back_may_press(pos.back, -delta.back) {
+            self.spring(self.back_slots(pos.back), -delta.back)
+        } else {
+            Spring::FREE
+        };
         Sides {
             drive: self.spring(self.drive_slots(pos.drive), delta.drive),
-            back: self.spring(self.back_slots(pos.back), -delta.back),
+            back,
         }
+    }
+
+    /// Whether any back slot at back position `pos` may press at approach
+    /// `approach` (in the drive side's sense, `-delta'`): its error's floor
+    /// (the profile floor of its bin less the teeth's index errors) leaves
+    /// it less than the half backlash of clearance.
+    #[inline]
+    fn back_may_press(&self, pos: MeshPosition, approach: f64) -> bool {
+        let [start, end, pitch] = self.path;
+        let bin = ((pos.fraction * FLOOR_BINS as f64) as usize).min(FLOOR_BINS - 1);
+        let floor = &self.back_floor[bin];
+        let teeth = self.map.back_teeth(pos);
+        for (j, &(pinion, wheel)) in teeth.iter().enumerate() {
+            if start + (pos.fraction + j as f64) * pitch > end {
+                break;
+            }
+            let lowest =
+                floor[j] - self.index_pinion[pinion as usize] - self.index_wheel[wheel as usize];
+            if approach - lowest - self.beta > 0.0 {
+                return true;
+            }
+        }
+        false
     }
 
     /// Damping coefficient 2 zeta sqrt(K m_e) of a pressing stiffness K.
@@ -531,6 +587,34 @@ impl MeshModel {
             back: (-back.force, back.stiffness, back.energy),
         }
     }
+}
+
+/// Bins of the cycle fraction the back profile's floor is kept in.
+const FLOOR_BINS: usize = 256;
+
+/// The floor under `companion` at each slot over each of [`FLOOR_BINS`] bins
+/// of the cycle fraction: its least value at 33 points of the bin where the
+/// slot is on the path of contact, less 1 nm. The interpolated table is
+/// smooth at this scale (between neighbouring points a profile error's
+/// curvature moves it by picometres), so the floor is a bound with three
+/// orders of margin; the slot's index errors are added exactly where it is
+/// read.
+fn floor_under(companion: &Companion, [start, end, pitch]: [f64; 3]) -> Vec<[f64; MAX_SLOTS]> {
+    const POINTS: usize = 33;
+    const MARGIN: f64 = 1e-9;
+    (0..FLOOR_BINS)
+        .map(|bin| {
+            std::array::from_fn(|j| {
+                (0..POINTS)
+                    .map(|i| (bin as f64 + i as f64 / (POINTS - 1) as f64) / FLOOR_BINS as f64)
+                    .map(|fraction| start + (fraction + j as f64) * pitch)
+                    .filter(|&s| s <= end)
+                    .map(|s| companion.at(s))
+                    .fold(f64::INFINITY, f64::min)
+                    - MARGIN
+            })
+        })
+        .collect()
 }
 
 /// Greatest common divisor.

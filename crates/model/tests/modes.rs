@@ -6,7 +6,7 @@ mod common;
 use common::{IDEAL, NO_BACKLASH, params};
 use spurdyn_model::modes::{DOF, Flanks};
 use spurdyn_model::signal::amplitude_spectrum;
-use spurdyn_model::{Inputs, IntegratorKind, STATES, Simulation};
+use spurdyn_model::{Inputs, IntegratorKind, Simulation};
 
 /// Everything that dissipates or drives, switched off.
 const FREE: &[&str] = &[

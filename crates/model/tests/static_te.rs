@@ -80,8 +80,8 @@ fn reversing_the_load_crosses_the_backlash() {
         backlash + elastic
     );
     // Reversed, every pair presses on its back flanks alone.
-    for m in 0..2 {
-        assert!(ahead.forces[m] < 0.0 && ahead.back_approach[m] < -beta[m]);
+    for (m, beta) in beta.iter().enumerate() {
+        assert!(ahead.forces[m] < 0.0 && ahead.back_approach[m] < -beta);
         assert_eq!(ahead.sides[m].drive, 0.0);
         assert_eq!(ahead.sides[m].back, ahead.forces[m]);
     }

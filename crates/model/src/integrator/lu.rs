@@ -24,8 +24,43 @@
 /// unit diagonal, U on and above it; `pivot[k]` is the row swapped into row k.
 /// Returns false if a pivot is zero (singular matrix).
 pub fn factor<const N: usize>(a: &mut [[f64; N]; N], pivot: &mut [usize; N]) -> bool {
-    for k in 0..N {
-        let p = (k..N)
+    factor_leading(a, pivot, N)
+}
+
+/// The number `n` such that `a` is block diagonal: a full leading `n x n`
+/// block and a diagonal trailing one (every off-diagonal entry in a row or
+/// column at or beyond `n` exactly zero). The integrator's systems are so
+/// while the states it orders last are coupled to nothing but themselves.
+pub fn leading_block<const N: usize>(a: &[[f64; N]; N]) -> usize {
+    let mut n = N;
+    while n > 0 {
+        let k = n - 1;
+        let alone = (0..N).all(|j| j == k || (a[k][j] == 0.0 && a[j][k] == 0.0));
+        if !alone {
+            break;
+        }
+        n = k;
+    }
+    n
+}
+
+/// [`factor`] of a matrix whose rows and columns from `n` on hold only their
+/// diagonal entry ([`leading_block`]): the leading block is eliminated, the
+/// trailing diagonal kept as it is. The same numbers as [`factor`], which
+/// would only subtract zeros there.
+pub fn factor_leading<const N: usize>(
+    a: &mut [[f64; N]; N],
+    pivot: &mut [usize; N],
+    n: usize,
+) -> bool {
+    for (k, p) in pivot.iter_mut().enumerate().skip(n) {
+        *p = k;
+        if a[k][k] == 0.0 {
+            return false;
+        }
+    }
+    for k in 0..n {
+        let p = (k..n)
             .max_by(|&x, &y| a[x][k].abs().total_cmp(&a[y][k].abs()))
             .unwrap_or(k);
         pivot[k] = p;
@@ -36,11 +71,11 @@ pub fn factor<const N: usize>(a: &mut [[f64; N]; N], pivot: &mut [usize; N]) -> 
         let inv = 1.0 / a[k][k];
         let (top, rest) = a.split_at_mut(k + 1);
         let row_k = &top[k];
-        for row in rest.iter_mut() {
+        for row in rest[..n - k - 1].iter_mut() {
             let l = row[k] * inv;
             row[k] = l;
             if l != 0.0 {
-                for (x, u) in row[k + 1..].iter_mut().zip(&row_k[k + 1..]) {
+                for (x, u) in row[k + 1..n].iter_mut().zip(&row_k[k + 1..n]) {
                     *x -= l * u;
                 }
             }
@@ -61,18 +96,33 @@ pub fn to_columns<const N: usize>(rows: &[[f64; N]; N]) -> [[f64; N]; N] {
 /// [`to_columns`]: both substitutions run as `axpy`s over contiguous columns,
 /// which the compiler vectorises (row-wise dot products it may not reorder).
 pub fn solve<const N: usize>(columns: &[[f64; N]; N], pivot: &[usize; N], b: &mut [f64; N]) {
-    for (k, &p) in pivot.iter().enumerate() {
+    solve_leading(columns, pivot, b, N)
+}
+
+/// [`solve`] for a factorisation from [`factor_leading`] with leading block
+/// `n`: the substitutions run over the leading block, the trailing diagonal
+/// divides.
+pub fn solve_leading<const N: usize>(
+    columns: &[[f64; N]; N],
+    pivot: &[usize; N],
+    b: &mut [f64; N],
+    n: usize,
+) {
+    for (k, &p) in pivot.iter().enumerate().take(n) {
         b.swap(k, p);
     }
-    for c in 0..N {
+    for c in 0..n {
         let x = b[c];
         if x != 0.0 {
-            for (bi, l) in b[c + 1..].iter_mut().zip(&columns[c][c + 1..]) {
+            for (bi, l) in b[c + 1..n].iter_mut().zip(&columns[c][c + 1..n]) {
                 *bi -= l * x;
             }
         }
     }
-    for c in (0..N).rev() {
+    for c in (n..N).rev() {
+        b[c] *= columns[c][c];
+    }
+    for c in (0..n).rev() {
         // The diagonal holds 1/U[c][c]: a multiply, not a divide, on this
         // dependency chain.
         let x = b[c] * columns[c][c];
@@ -86,6 +136,36 @@ pub fn solve<const N: usize>(columns: &[[f64; N]; N], pivot: &[usize; N], b: &mu
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_trailing_diagonal_block_is_found_and_solved_like_the_whole() {
+        // A full 5 x 5 block and a diagonal 3 x 3 one: the same solution as
+        // the dense elimination, to the bit.
+        const N: usize = 8;
+        let a: [[f64; N]; N] = std::array::from_fn(|r| {
+            std::array::from_fn(|c| match (r < 5, c < 5) {
+                (true, true) => {
+                    ((r * 7 + c * 3) % 11) as f64 - 5.0 + if r == c { 0.1 } else { 0.0 }
+                }
+                _ if r == c => 2.0 + r as f64,
+                _ => 0.0,
+            })
+        });
+        assert_eq!(leading_block(&a), 5);
+        let b: [f64; N] = std::array::from_fn(|i| (i as f64 * 0.37).sin());
+        let (mut dense, mut split) = (a, a);
+        let (mut p_dense, mut p_split) = ([0; N], [0; N]);
+        assert!(factor(&mut dense, &mut p_dense));
+        assert!(factor_leading(&mut split, &mut p_split, 5));
+        let (mut x_dense, mut x_split) = (b, b);
+        solve(&to_columns(&dense), &p_dense, &mut x_dense);
+        solve_leading(&to_columns(&split), &p_split, &mut x_split, 5);
+        assert_eq!(x_dense.map(f64::to_bits), x_split.map(f64::to_bits));
+        // One coupling into the trailing block makes it part of the leading one.
+        let mut coupled = a;
+        coupled[6][2] = 1.0;
+        assert_eq!(leading_block(&coupled), 7);
+    }
 
     #[test]
     fn solves_a_pivoting_system_to_round_off() {

@@ -26,7 +26,7 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use serde_with::serde_as;
 
-use super::lu::{factor, solve, to_columns};
+use super::lu::{factor_leading, leading_block, solve_leading, to_columns};
 use super::{Dynamics, IntegrationError, Stats, Switching, Track};
 use crate::layout::{ACROSS, ALONG, Q, SERVO, STATES, THETA0, rate};
 use crate::mesh::Branch;
@@ -143,6 +143,10 @@ struct Factorization<const P: usize, const V: usize, const D: usize> {
     /// LU of the reduced rate matrix (column-major, inverted diagonal) and pivots.
     #[serde_as(as = "[[_; V]; V]")]
     lu: [[f64; V]; V],
+    /// Size of its leading full block: the rates beyond it are coupled to
+    /// nothing but themselves on this Jacobian (`lu::leading_block`), and
+    /// their rows are a diagonal.
+    split: usize,
     #[serde_as(as = "[_; V]")]
     pivot: [usize; V],
     /// `gh K` by columns (one per position) and `gh S` by columns (one per rate).
@@ -163,7 +167,7 @@ impl<const P: usize, const V: usize, const D: usize> Factorization<P, V, D> {
         super::finite("gh_k", self.gh_k.iter().flatten())?;
         super::finite("gh_s", self.gh_s.iter().flatten())?;
         super::finite("decoupled", self.decoupled.iter().flatten())?;
-        if self.pivot.iter().any(|&p| p >= V) {
+        if self.pivot.iter().any(|&p| p >= V) || self.split > V {
             return Err("a pivot index is out of range".into());
         }
         match self.h {
@@ -177,6 +181,7 @@ impl<const P: usize, const V: usize, const D: usize> Factorization<P, V, D> {
     const EMPTY: Self = Self {
         h: None,
         lu: [[0.0; V]; V],
+        split: 0,
         pivot: [0; V],
         gh_k: [[0.0; V]; P],
         gh_s: [[0.0; P]; V],
@@ -218,7 +223,8 @@ impl<const P: usize, const V: usize, const D: usize> Factorization<P, V, D> {
             }
         }
         let mut pivot = [0usize; V];
-        if !factor(&mut reduced, &mut pivot) {
+        let split = leading_block(&reduced);
+        if !factor_leading(&mut reduced, &mut pivot, split) {
             return Err(IntegrationError::Singular { t });
         }
         let w = |r: usize, c: usize| -gh * jac(r, c) + f64::from(u8::from(r == c));
@@ -234,6 +240,7 @@ impl<const P: usize, const V: usize, const D: usize> Factorization<P, V, D> {
         Ok(Self {
             h: Some(h),
             lu: to_columns(&reduced),
+            split,
             pivot,
             gh_k,
             gh_s,
@@ -251,7 +258,7 @@ impl<const P: usize, const V: usize, const D: usize> Factorization<P, V, D> {
                 *x += k * bp;
             }
         }
-        solve(&self.lu, &self.pivot, &mut x_v);
+        solve_leading(&self.lu, &self.pivot, &mut x_v, self.split);
         let mut x_p = b_p;
         for (column, &xv) in self.gh_s.iter().zip(&x_v) {
             for (x, s) in x_p.iter_mut().zip(column) {
