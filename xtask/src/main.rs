@@ -6,6 +6,7 @@
 
 mod artifacts;
 mod fmu;
+mod gallery;
 mod python;
 
 use std::path::{Path, PathBuf};
@@ -42,6 +43,8 @@ commands:
           --resume continues an interrupted run) and copy its REPORT.md,
           report.json, figures/ and verify-reference.md (if asked for) to
           docs/study-paper/, the example the README links
+  gallery the README's example runs again (release), their figures copied to
+          docs/images/ and their output to <target dir>/gallery/headlines.txt
   help    this text";
 
 /// The workspace root (xtask lives one level below it).
@@ -210,6 +213,7 @@ fn main() -> ExitCode {
         },
         Some("accuracy") => accuracy(&args.collect::<Vec<_>>()),
         Some("study-report") => study_report(&args.collect::<Vec<_>>()),
+        Some("gallery") => gallery::gallery(),
         Some("fmu") => match args.next().as_deref() {
             None => fmu::package_default().map(|_| ()),
             Some("--all") => fmu::package_all().map(|_| ()),
