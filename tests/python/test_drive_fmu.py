@@ -70,10 +70,10 @@ def test_model_description_declares_the_contract():
 
 def test_simulate_two_seconds_with_a_load_torque_table():
     # External load (load_mode 0) from an input table: the paper's 0.05 N m,
-    # raised to 0.1 N m at 1 s. The load turns at the input speed over the
+    # raised to 0.5 N m at 1 s. The load turns at the input speed over the
     # ratio, and the LTE stays within the plausible few 1e-4 rad.
     signals = np.array(
-        [(0.0, 0.05), (1.0, 0.05), (1.0, 0.1), (2.0, 0.1)],
+        [(0.0, 0.05), (1.0, 0.05), (1.0, 0.5), (2.0, 0.5)],
         dtype=[("time", np.double), ("load_torque", np.double)],
     )
     result = simulate_fmu(
@@ -91,7 +91,10 @@ def test_simulate_two_seconds_with_a_load_torque_table():
     mean_speed = float(np.mean(late["load_speed"]))
     assert abs(mean_speed - OMEGA_IN / RATIO) < 0.05 * OMEGA_IN / RATIO
     assert 1e-6 < np.ptp(late["lte"]) < 5e-3
-    # A heavier load presses pair 2 harder on average (load torque over rb4).
+    # A heavier load presses pair 2 harder on average: its mean force rises
+    # by the load step over rb4 (5.3 N), against which the load's 1.7 Hz
+    # swing over half a second windows moves each mean by a few newtons (at
+    # 0.05 to 0.1 N m, the step this test once took, the swing decided it).
     before = result[(result["time"] > 0.5) & (result["time"] < 1.0)]["mesh_force2"]
     after = result[result["time"] > 1.5]["mesh_force2"]
     assert np.mean(after) > np.mean(before)

@@ -2,8 +2,11 @@
 hosts.py), compared with fmpy.
 
 - The drive alone over 2 s at 1 ms (default parameters: the speed servo at
-  1 rev/s): every host's LTE within 0.5 % of fmpy's LTE range at every
-  communication point, and the same share of each contact state.
+  1 rev/s): every host's LTE within 0.1 % of fmpy's LTE range at every
+  communication point of the first 0.5 s, before the runs part (a host's
+  communication times differ from fmpy's in their last bits, and the
+  rattling drive amplifies that), and over the whole 2 s the same LTE RMS
+  and the same share of each contact state.
 - The three FMUs under Jacobi coupling (libcosim and ecos; fmi-sim hosts one
   FMU only) over the ramp up and into the hold (3 s): the host's run is the
   fmpy Jacobi master's (examples/cosim) bit for bit when the master is given
@@ -34,10 +37,13 @@ STEP = 1e-3
 DRIVE_STOP = 2.0
 SYSTEM_STOP = 3.0
 #: Largest pointwise LTE difference from fmpy, drive alone, over fmpy's LTE
-#: range (measured 1.1e-3 for libcosim, 1.7e-3 for ecos on the sainsot drive;
-#: fmi-sim 5.5e-3 on the fe drive, measured again when the default foundation
-#: changed, not yet explained).
-DRIVE_TOLERANCE = 6e-3
+#: range, up to DRIVE_PARTS s. On the two-sided drive libcosim's difference
+#: grows from 1.8e-5 at 0.3 s and 6.2e-5 at 0.5 s to 1.3e-3 at 0.7 s and
+#: 9.9e-3 at 2 s: the exponential parting of a chaotic response, not a host's
+#: error (on the one-sided drive it had reached 1.1-5.5e-3 at 2 s, and
+#: fmi-sim's 5.5e-3 was the same parting).
+DRIVE_TOLERANCE = 1e-3
+DRIVE_PARTS = 0.5
 #: Largest relative difference of the LTE's RMS from fmpy's in the system
 #: (measured 1e-3 and 7e-4), and of a contact state's share of the points
 #: (in both runs, as a fraction of all points).
@@ -92,9 +98,12 @@ def test_the_drive_alone_runs_as_in_fmpy(paths, fmpy_drive, host):
     result = run_drive(host, paths[cosim.DRIVE])
     reference = fmpy_drive["lte"]
     assert len(result["lte"]) == len(reference)
-    difference = np.max(np.abs(result["lte"] - reference)) / np.ptp(reference)
-    print(f"{host}: drive alone, largest LTE difference from fmpy {difference:.2e} of its range")
+    before = np.arange(1, len(reference) + 1) * STEP <= DRIVE_PARTS
+    difference = np.max(np.abs(result["lte"] - reference)[before]) / np.ptp(reference)
+    print(f"{host}: drive alone, largest LTE difference from fmpy to {DRIVE_PARTS} s {difference:.2e} of its range")
     assert difference <= DRIVE_TOLERANCE
+    rms = lambda lte: np.sqrt(np.mean((lte - np.mean(lte)) ** 2))
+    assert abs(rms(result["lte"]) / rms(reference) - 1.0) <= RMS_TOLERANCE
     for pair in ("contact1", "contact2"):
         assert_same_shares(result[pair], fmpy_drive[pair], f"{host} {pair}")
 
