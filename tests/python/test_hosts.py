@@ -5,8 +5,8 @@ hosts.py), compared with fmpy.
   1 rev/s): every host's LTE within 0.1 % of fmpy's LTE range at every
   communication point of the first 0.5 s, before the runs part (a host's
   communication times differ from fmpy's in their last bits, and the
-  rattling drive amplifies that), and over the whole 2 s the same LTE RMS
-  and the same share of each contact state.
+  rattling drive amplifies that) with the same share of each contact state
+  there, and over the whole 2 s the same LTE RMS.
 - The three FMUs under Jacobi coupling (libcosim and ecos; fmi-sim hosts one
   FMU only) over the ramp up and into the hold (3 s): the host's run is the
   fmpy Jacobi master's (examples/cosim) bit for bit when the master is given
@@ -104,8 +104,11 @@ def test_the_drive_alone_runs_as_in_fmpy(paths, fmpy_drive, host):
     assert difference <= DRIVE_TOLERANCE
     rms = lambda lte: np.sqrt(np.mean((lte - np.mean(lte)) ** 2))
     assert abs(rms(result["lte"]) / rms(reference) - 1.0) <= RMS_TOLERANCE
+    # Contact states switch a few dozen times a second: after the runs part
+    # their 2 s shares are two samples of a few dozen switches each, so they
+    # are compared where the runs are one.
     for pair in ("contact1", "contact2"):
-        assert_same_shares(result[pair], fmpy_drive[pair], f"{host} {pair}")
+        assert_same_shares(result[pair][before], fmpy_drive[pair][before], f"{host} {pair}")
 
 
 def system_parameters(paths):
