@@ -483,3 +483,40 @@ fn torques_beyond_the_mesh_model_are_refused() {
             .is_ok()
     );
 }
+
+#[test]
+fn a_measured_back_flank_is_its_own_and_an_unmeasured_one_draws_its_own_phase() {
+    // Gear 2 of the preset has explicit errors: give its back flank a slope,
+    // a form and a phase of its own. Gear 1's back flank keeps its drive
+    // flank's tolerances and draws its phase from the back-flank stream.
+    let edits = [
+        Edit::parse("gear2.errors.back_profile_slope_um=-3").unwrap(),
+        Edit::parse("gear2.errors.back_profile_form_um=1.5").unwrap(),
+        Edit::parse("gear2.errors.back_profile_phase_deg=90").unwrap(),
+    ];
+    let scenario = Scenario::load("paper-baseline", &edits).unwrap();
+    let geometry = scenario.geometry().unwrap();
+    let gear2 = &geometry.gears[1].errors;
+    assert_eq!(gear2.back_profile.slope, -3e-6);
+    assert_eq!(gear2.back_profile.form, 1.5e-6);
+    assert_eq!(gear2.back_profile.phase, 90f64.to_radians());
+    assert_ne!(gear2.back_profile.slope, gear2.profile.slope);
+    let gear1 = &geometry.gears[0];
+    assert_eq!(gear1.errors.back_profile.slope, gear1.errors.profile.slope);
+    assert_eq!(gear1.errors.back_profile.form, gear1.errors.profile.form);
+    let drawn = spurdyn_geometry::seeded_phases(scenario.error_seed, 1, 1);
+    assert_eq!(gear1.phases.back_profile, drawn.back_profile);
+    assert_eq!(gear1.phases.profile, drawn.profile);
+    // The thinning splits the backlash evenly unless told otherwise, and a
+    // share out of range is refused by name.
+    assert_eq!(geometry.thinning[0].pinion, geometry.thinning[0].wheel);
+    let bad = Scenario::load(
+        "paper-baseline",
+        &[Edit::parse("pair1.thinning_pinion_share=1.5").unwrap()],
+    )
+    .unwrap_err();
+    assert!(
+        bad.to_string().contains("pair1.thinning_pinion_share"),
+        "{bad}"
+    );
+}
