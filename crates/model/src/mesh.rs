@@ -46,10 +46,6 @@ pub struct MeshForce {
     /// Each side's force (N): the drive force `F >= 0` along n, the back
     /// force `F' <= 0` along n'.
     pub sides: Sides<f64>,
-    /// Total mesh stiffness k(u) of the drive side (N/m).
-    pub stiffness: f64,
-    /// Stiffness-weighted composite error e(u) of the drive side (m).
-    pub error: f64,
     /// While both sides press at once (the pair binds): the overlap the two
     /// contacts take up elastically, the deepest drive slot's compression
     /// plus the deepest back slot's (m); 0 otherwise.
@@ -152,13 +148,15 @@ pub struct MeshModel {
     /// The same of the back flanks, along the back line.
     #[serde(skip)]
     back_profile: Companion,
-    /// A floor under `back_profile` at each back slot, by bin of the back
-    /// cycle fraction ([`FLOOR_BINS`] bins): with the teeth's index errors it
-    /// bounds every back slot's error from below, so a back side whose
+    /// Floors under `profile` and `back_profile` at each slot, by bin of the
+    /// side's cycle fraction ([`FLOOR_BINS`] bins): with the teeth's index
+    /// errors they bound every slot's error from below, so a side whose
     /// approach cannot reach it is known to be free without reading the
-    /// tables. Exact: a free side is free either way.
+    /// tables (the drive side is free while the pair is in its backlash or on
+    /// its back flanks, the back side most of the rest). Exact: a free side
+    /// is free either way.
     #[serde(skip)]
-    back_floor: Vec<[f64; MAX_SLOTS]>,
+    floors: Sides<Vec<[f64; MAX_SLOTS]>>,
     /// Start and end of the path of contact and the base pitch (m).
     #[serde(skip)]
     path: [f64; 3],
@@ -229,7 +227,10 @@ impl MeshModel {
                 + shown_or_zero(pe_w, errors.wheel.back_profile_at(loa - s))
         });
         let path = [pair.contact_start, pair.contact_end, pair.base_pitch];
-        let back_floor = floor_under(&back_profile, path);
+        let floors = Sides {
+            drive: floor_under(&profile, path),
+            back: floor_under(&back_profile, path),
+        };
         let index_table = |enabled: bool, table: &[f64]| {
             if enabled {
                 table.to_vec()
@@ -256,7 +257,7 @@ impl MeshModel {
             stiffness,
             profile,
             back_profile,
-            back_floor,
+            floors,
             path,
             index_pinion: index_table(pinion_shown.index, &errors.pinion.index_by_tooth),
             index_wheel: index_table(wheel_shown.index, &errors.wheel.index_by_tooth),
@@ -361,42 +362,61 @@ impl MeshModel {
     }
 
     /// Both sides' springs at `pos` for approaches `delta`, each in the drive
-    /// side's sense. The back side's tables are read only where a back slot
-    /// may press (see `back_floor`): most of the time it is far from it.
+    /// side's sense. A side's tables are read only where one of its slots may
+    /// press (see `floors`).
     #[inline]
     fn springs(&self, pos: Sides<MeshPosition>, delta: Sides<f64>) -> Sides<Spring> {
-        let back = if self.back_may_press(pos.back, -delta.back) {
+        let teeth = self.map.teeth(pos.drive);
+        let drive = if self.may_press(&self.floors.drive, pos.drive, &teeth, 1.0, delta.drive) {
+            self.spring(self.drive_slots(pos.drive), delta.drive)
+        } else {
+            Spring::FREE
+        };
+        let teeth = self.map.back_teeth(pos.back);
+        let back = if self.may_press(&self.floors.back, pos.back, &teeth, -1.0, -delta.back) {
             self.spring(self.back_slots(pos.back), -delta.back)
         } else {
             Spring::FREE
         };
-        Sides {
-            drive: self.spring(self.drive_slots(pos.drive), delta.drive),
-            back,
-        }
+        Sides { drive, back }
     }
 
-    /// Whether any back slot at back position `pos` may press at approach
-    /// `approach` (in the drive side's sense, `-delta'`): its error's floor
-    /// (the profile floor of its bin less the teeth's index errors) leaves
+    /// Whether any slot of a side at its position `pos` holding `teeth` may
+    /// press at approach `approach` (in the drive side's sense): its error's
+    /// floor (the profile floor of its bin plus the teeth's index errors
+    /// times `index_sign`, +1 on the drive side, -1 on the back side) leaves
     /// it less than the half backlash of clearance.
     #[inline]
-    fn back_may_press(&self, pos: MeshPosition, approach: f64) -> bool {
+    fn may_press(
+        &self,
+        floors: &[[f64; MAX_SLOTS]],
+        pos: MeshPosition,
+        teeth: &[(u32, u32); MAX_SLOTS],
+        index_sign: f64,
+        approach: f64,
+    ) -> bool {
         let [start, end, pitch] = self.path;
         let bin = ((pos.fraction * FLOOR_BINS as f64) as usize).min(FLOOR_BINS - 1);
-        let floor = &self.back_floor[bin];
-        let teeth = self.map.back_teeth(pos);
+        let floor = &floors[bin];
         for (j, &(pinion, wheel)) in teeth.iter().enumerate() {
             if start + (pos.fraction + j as f64) * pitch > end {
                 break;
             }
-            let lowest =
-                floor[j] - self.index_pinion[pinion as usize] - self.index_wheel[wheel as usize];
-            if approach - lowest - self.beta > 0.0 {
+            let index = self.index_pinion[pinion as usize] + self.index_wheel[wheel as usize];
+            if approach - (floor[j] + index_sign * index) - self.beta > 0.0 {
                 return true;
             }
         }
         false
+    }
+
+    /// The drive side's total mesh stiffness k(u) (N/m) and stiffness-weighted
+    /// composite error e(u) (m) at drive position `pos`: what a sample
+    /// reports of the mesh, read apart from the force (which leaves a free
+    /// side's tables unread).
+    pub fn drive_values(&self, pos: MeshPosition) -> (f64, f64) {
+        let spring = self.spring(self.drive_slots(pos), f64::NEG_INFINITY);
+        (spring.total, spring.error)
     }
 
     /// Damping coefficient 2 zeta sqrt(K m_e) of a pressing stiffness K.
@@ -426,8 +446,6 @@ impl MeshModel {
                 drive: drive_force,
                 back: back_force,
             },
-            stiffness: drive.total,
-            error: drive.error,
             interference: if binding {
                 drive.deepest + back.deepest
             } else {

@@ -302,6 +302,7 @@ impl Simulation {
 pub fn sample_of(p: &DriveParams, t: f64, y: &State, inputs: &Inputs) -> Sample {
     let mut dy = [0.0; STATES];
     let o: Observation = p.derivative(y, inputs, &mut dy);
+    let [(k1, e1), (k2, e2)] = [0, 1].map(|m| p.meshes[m].drive_values(p.positions(y)[m].drive));
     let branches = p.branches(y);
     let [_, _, i] = p.ratios;
     let rb = &p.base_radius;
@@ -318,10 +319,10 @@ pub fn sample_of(p: &DriveParams, t: f64, y: &State, inputs: &Inputs) -> Sample 
         te2_m: rb[2] * y[Q[2]] - rb[3] * y[Q[3]],
         f1_n: o.meshes[0].force,
         f2_n: o.meshes[1].force,
-        k1_n_per_m: o.meshes[0].stiffness,
-        k2_n_per_m: o.meshes[1].stiffness,
-        e1_m: o.meshes[0].error,
-        e2_m: o.meshes[1].error,
+        k1_n_per_m: k1,
+        k2_n_per_m: k2,
+        e1_m: e1,
+        e2_m: e2,
         contact1: branches[0].contact(),
         contact2: branches[1].contact(),
         m0_nm: o.motor_torque,
