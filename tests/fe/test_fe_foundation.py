@@ -22,5 +22,10 @@ def test_the_sweep_reproduces_its_committed_grid_points(drive_report, teeth, h_f
     for got, want in zip(entry["cases"], committed["cases"]):
         assert got["a1_rad"] == pytest.approx(want["a1_rad"], abs=1e-12)
         assert got["u_over_s"] == pytest.approx(want["u_over_s"], abs=1e-12)
-        # gmsh's meshes are deterministic; the margin covers the solver's round-off.
-        assert got["fe"] == pytest.approx(want["fe"], rel=1e-6)
+        # gmsh's meshes are deterministic on one machine, not across them: on
+        # an AMD EPYC host the 18-tooth point comes out 3.0e-6 below the
+        # committed (Intel) value, whatever BLAS kernel the solve takes (those
+        # move it by 1e-12), so the mesh differs. 1e-4 holds that with a wide
+        # margin and still sees any change of the tool or of the outline,
+        # which moves these compliances by a per cent or so.
+        assert got["fe"] == pytest.approx(want["fe"], rel=1e-4)
