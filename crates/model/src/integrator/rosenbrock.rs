@@ -36,18 +36,13 @@ use crate::system::{Inputs, Matrix};
 /// A system whose Jacobian is known and whose states split into positions,
 /// whose derivatives are linear in the rates alone (`dx/dt = S v`), and rates:
 /// ROS2 then eliminates the positions from its linear systems
-/// (a Schur complement on the rates). States coupled to nothing but their own partner come
-/// in decoupled pairs, solved as 2 x 2 blocks. `P`, `V` and `D` count
-/// positions, rates and decoupled pairs; together they list every state once.
-pub trait SecondOrder<const N: usize, const P: usize, const V: usize, const D: usize>:
-    Dynamics<N>
-{
+/// (a Schur complement on the rates). `P` and `V` count positions and rates;
+/// together they list every state once.
+pub trait SecondOrder<const N: usize, const P: usize, const V: usize>: Dynamics<N> {
     /// The positions.
     const POSITIONS: [usize; P];
-    /// The rates (every other state outside a decoupled pair).
+    /// The rates (every other state).
     const RATES: [usize; V];
-    /// (position, rate) pairs coupled only to each other.
-    const DECOUPLED: [(usize, usize); D];
 
     /// The Jacobian of [`Dynamics::derivative`] at `y` on its current branch,
     /// row-major into `jac` (`N * N` entries).
@@ -58,7 +53,7 @@ pub trait SecondOrder<const N: usize, const P: usize, const V: usize, const D: u
 /// servo integral (its derivative is a rate). The translations across the
 /// drive lines of action are coupled too: back-flank contact loads them along
 /// the back line of action.
-impl SecondOrder<STATES, 15, 14, 0> for DriveParams {
+impl SecondOrder<STATES, 15, 14> for DriveParams {
     const POSITIONS: [usize; 15] = [
         THETA0, Q[0], Q[1], Q[2], Q[3], Q[4], ACROSS[0], ACROSS[1], ACROSS[2], ACROSS[3], ALONG[0],
         ALONG[1], ALONG[2], ALONG[3], SERVO,
@@ -79,7 +74,6 @@ impl SecondOrder<STATES, 15, 14, 0> for DriveParams {
         rate(ALONG[2]),
         rate(ALONG[3]),
     ];
-    const DECOUPLED: [(usize, usize); 0] = [];
 
     fn jacobian(&self, y: &[f64; STATES], inputs: &Inputs, jac: &mut [f64]) {
         let mut j: Matrix = [0.0; STATES * STATES];
@@ -136,7 +130,7 @@ const GAMMA: f64 = 1.0 + std::f64::consts::FRAC_1_SQRT_2;
 /// 21 x 21, and solves that are mostly vectorised matrix-vector products.
 #[serde_as]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-struct Factorization<const P: usize, const V: usize, const D: usize> {
+struct Factorization<const P: usize, const V: usize> {
     /// Step length (s); `None` when empty (not NaN: the state goes through
     /// serde formats that have no NaN).
     h: Option<f64>,
@@ -154,19 +148,15 @@ struct Factorization<const P: usize, const V: usize, const D: usize> {
     gh_k: [[f64; V]; P],
     #[serde_as(as = "[[_; P]; V]")]
     gh_s: [[f64; P]; V],
-    /// Inverses of the decoupled 2 x 2 blocks (row-major).
-    #[serde_as(as = "[_; D]")]
-    decoupled: [[f64; 4]; D],
 }
 
-impl<const P: usize, const V: usize, const D: usize> Factorization<P, V, D> {
+impl<const P: usize, const V: usize> Factorization<P, V> {
     /// Checks a restored factorisation: finite entries, pivots in range, a
     /// positive step when there is one.
     fn check(&self) -> Result<(), String> {
         super::finite("lu", self.lu.iter().flatten())?;
         super::finite("gh_k", self.gh_k.iter().flatten())?;
         super::finite("gh_s", self.gh_s.iter().flatten())?;
-        super::finite("decoupled", self.decoupled.iter().flatten())?;
         if self.pivot.iter().any(|&p| p >= V) || self.split > V {
             return Err("a pivot index is out of range".into());
         }
@@ -185,12 +175,11 @@ impl<const P: usize, const V: usize, const D: usize> Factorization<P, V, D> {
         pivot: [0; V],
         gh_k: [[0.0; V]; P],
         gh_s: [[0.0; P]; V],
-        decoupled: [[0.0; 4]; D],
     };
 
     /// W for step `h` from the row-major Jacobian `jacobian` of a system with
     /// `N` states laid out as `S` says (`t` for errors).
-    fn new<const N: usize, S: SecondOrder<N, P, V, D>>(
+    fn new<const N: usize, S: SecondOrder<N, P, V>>(
         jacobian: &[f64],
         h: f64,
         t: f64,
@@ -227,16 +216,6 @@ impl<const P: usize, const V: usize, const D: usize> Factorization<P, V, D> {
         if !factor_leading(&mut reduced, &mut pivot, split) {
             return Err(IntegrationError::Singular { t });
         }
-        let w = |r: usize, c: usize| -gh * jac(r, c) + f64::from(u8::from(r == c));
-        let mut decoupled = [[0.0; 4]; D];
-        for (inverse, &(x, v)) in decoupled.iter_mut().zip(&S::DECOUPLED) {
-            let (a, b, c, d) = (w(x, x), w(x, v), w(v, x), w(v, v));
-            let det = a * d - b * c;
-            if det == 0.0 {
-                return Err(IntegrationError::Singular { t });
-            }
-            *inverse = [d / det, -b / det, -c / det, a / det];
-        }
         Ok(Self {
             h: Some(h),
             lu: to_columns(&reduced),
@@ -244,12 +223,11 @@ impl<const P: usize, const V: usize, const D: usize> Factorization<P, V, D> {
             pivot,
             gh_k,
             gh_s,
-            decoupled,
         })
     }
 
     /// Solves W x = b in place for a system laid out as `S` says.
-    fn solve<const N: usize, S: SecondOrder<N, P, V, D>>(&self, b: &mut [f64; N]) {
+    fn solve<const N: usize, S: SecondOrder<N, P, V>>(&self, b: &mut [f64; N]) {
         let (positions, rates) = (S::POSITIONS, S::RATES);
         let b_p: [f64; P] = std::array::from_fn(|i| b[positions[i]]);
         let mut x_v: [f64; V] = std::array::from_fn(|i| b[rates[i]]);
@@ -271,16 +249,11 @@ impl<const P: usize, const V: usize, const D: usize> Factorization<P, V, D> {
         for (&i, &x) in rates.iter().zip(&x_v) {
             b[i] = x;
         }
-        for (m, &(x, v)) in self.decoupled.iter().zip(&S::DECOUPLED) {
-            let (bx, bv) = (b[x], b[v]);
-            b[x] = m[0] * bx + m[1] * bv;
-            b[v] = m[2] * bx + m[3] * bv;
-        }
     }
 }
 
 /// Integrator state: everything needed to continue bit-exactly. A system of
-/// `N` states, `P` positions, `V` rates and `D` decoupled pairs
+/// `N` states, `P` positions and `V` rates
 /// ([`SecondOrder`]) with inputs `I` and branches `B`; by default the drive.
 #[serde_as]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -292,7 +265,6 @@ pub struct Ros2<
     const N: usize = STATES,
     const P: usize = 15,
     const V: usize = 14,
-    const D: usize = 0,
     I = Inputs,
     B = [Branch; 2],
 > {
@@ -317,7 +289,7 @@ pub struct Ros2<
     /// and the odd one at an event or output time).
     /// Both live in place and `current` says which is the current one:
     /// switching between them copies nothing.
-    factorizations: [Factorization<P, V, D>; 2],
+    factorizations: [Factorization<P, V>; 2],
     current: usize,
     track: Track<B>,
     /// Fine steps until this time (s).
@@ -330,7 +302,7 @@ struct Trial<const N: usize> {
     f: [f64; N],
 }
 
-impl<const N: usize, const P: usize, const V: usize, const D: usize, I, B> Ros2<N, P, V, D, I, B>
+impl<const N: usize, const P: usize, const V: usize, I, B> Ros2<N, P, V, I, B>
 where
     I: Copy + PartialEq,
     B: Copy + PartialEq,
@@ -338,7 +310,7 @@ where
     /// Checks a restored integrator against `system`: finite numbers, sizes,
     /// the step policy, the factorisations, and the stored derivative the
     /// system's.
-    pub fn check<S: SecondOrder<N, P, V, D, Inputs = I>>(&self, system: &S) -> Result<(), String> {
+    pub fn check<S: SecondOrder<N, P, V, Inputs = I>>(&self, system: &S) -> Result<(), String> {
         super::finite("t", [&self.t, &self.fine_until])?;
         super::finite("y", &self.y)?;
         super::finite("f", &self.f)?;
@@ -392,7 +364,7 @@ where
     /// Starts `system` at `(t, y)` stepping by `steps`.
     pub fn new<S>(system: &S, t: f64, y: [f64; N], inputs: I, steps: Steps) -> Self
     where
-        S: SecondOrder<N, P, V, D, Inputs = I>,
+        S: SecondOrder<N, P, V, Inputs = I>,
         S::Switching: Switching<N, Branch = B>,
     {
         let mut f = [0.0; N];
@@ -425,7 +397,7 @@ where
     }
 
     /// Makes the Jacobian current (branch changed or aged) and W factorised for `h`.
-    fn prepare<S: SecondOrder<N, P, V, D, Inputs = I>>(
+    fn prepare<S: SecondOrder<N, P, V, Inputs = I>>(
         &mut self,
         system: &S,
         h: f64,
@@ -455,7 +427,7 @@ where
     }
 
     /// One step of size `h` from the current point.
-    fn trial<S: SecondOrder<N, P, V, D, Inputs = I>>(
+    fn trial<S: SecondOrder<N, P, V, Inputs = I>>(
         &mut self,
         system: &S,
         h: f64,
@@ -495,7 +467,7 @@ where
         inputs: I,
     ) -> Result<(), IntegrationError>
     where
-        S: SecondOrder<N, P, V, D, Inputs = I>,
+        S: SecondOrder<N, P, V, Inputs = I>,
         S::Switching: Switching<N, Branch = B>,
     {
         if inputs != self.inputs {

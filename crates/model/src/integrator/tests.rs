@@ -42,10 +42,9 @@ impl Dynamics<2> for Oscillator {
     }
 }
 
-impl SecondOrder<2, 1, 1, 0> for Oscillator {
+impl SecondOrder<2, 1, 1> for Oscillator {
     const POSITIONS: [usize; 1] = [0];
     const RATES: [usize; 1] = [1];
-    const DECOUPLED: [(usize, usize); 0] = [];
     fn jacobian(&self, _: &[f64; 2], _: &(), jac: &mut [f64]) {
         jac.copy_from_slice(&[0.0, 1.0, -self.omega.powi(2), -2.0 * self.zeta * self.omega]);
     }
@@ -110,7 +109,7 @@ fn ros2_is_second_order_on_a_damped_oscillator() {
         zeta: 0.05,
     };
     let error = |h: f64| {
-        let mut i = Ros2::<2, 1, 1, 0, (), ()>::new(&o, 0.0, [1.0, 0.0], (), fixed(h));
+        let mut i = Ros2::<2, 1, 1, (), ()>::new(&o, 0.0, [1.0, 0.0], (), fixed(h));
         i.advance_to(&o, 2.0, ()).unwrap();
         energy_error(&o, &i.y, o.exact(2.0))
     };
@@ -164,7 +163,7 @@ fn an_undamped_oscillator_keeps_its_energy_or_loses_it_by_the_stability_function
     // stability function says; at 1e-4 s (the drive's coarse step) the
     // 1.3 kHz mode loses most of its energy within a few steps.
     for (h, steps) in [(1e-4, 5), (5e-6, 200), (1e-6, 1000)] {
-        let mut r = Ros2::<2, 1, 1, 0, (), ()>::new(&o, 0.0, [1.0, 0.0], (), fixed(h));
+        let mut r = Ros2::<2, 1, 1, (), ()>::new(&o, 0.0, [1.0, 0.0], (), fixed(h));
         r.advance_to(&o, h * f64::from(steps), ()).unwrap();
         let (re, im) = stability(0.0, o.omega * h);
         let expected = (re * re + im * im).powi(steps);
@@ -203,10 +202,9 @@ impl Dynamics<2> for StiffPair {
     }
 }
 
-impl SecondOrder<2, 0, 2, 0> for StiffPair {
+impl SecondOrder<2, 0, 2> for StiffPair {
     const POSITIONS: [usize; 0] = [];
     const RATES: [usize; 2] = [0, 1];
-    const DECOUPLED: [(usize, usize); 0] = [];
     fn jacobian(&self, _: &[f64; 2], _: &(), jac: &mut [f64]) {
         jac.copy_from_slice(&[-1.0, FAST + 1.0, 0.0, FAST]);
     }
@@ -217,7 +215,7 @@ fn ros2_steps_over_a_stiff_mode_stably_and_at_second_order() {
     // y(0) = T [1, 1]: y(t) = [e^-t + e^(FAST t), e^(FAST t)].
     let exact = |t: f64| [(-t).exp() + (FAST * t).exp(), (FAST * t).exp()];
     let error = |h: f64| {
-        let mut i = Ros2::<2, 0, 2, 0, (), ()>::new(&StiffPair, 0.0, [2.0, 1.0], (), fixed(h));
+        let mut i = Ros2::<2, 0, 2, (), ()>::new(&StiffPair, 0.0, [2.0, 1.0], (), fixed(h));
         i.advance_to(&StiffPair, 1.0, ()).unwrap();
         let e = exact(1.0);
         assert!(i.y[1].abs() < 1e-12, "the stiff mode is damped: {}", i.y[1]);
@@ -303,10 +301,9 @@ impl Dynamics<2> for Gap {
     }
 }
 
-impl SecondOrder<2, 1, 1, 0> for Gap {
+impl SecondOrder<2, 1, 1> for Gap {
     const POSITIONS: [usize; 1] = [0];
     const RATES: [usize; 1] = [1];
-    const DECOUPLED: [(usize, usize); 0] = [];
     fn jacobian(&self, y: &[f64; 2], _: &(), jac: &mut [f64]) {
         let stiff = f64::from(u8::from(self.wall(y[0]) != 0));
         let (w, z) = (self.omega, self.zeta);
@@ -391,7 +388,7 @@ fn both_integrators_bounce_in_a_gap_with_the_exact_restitution() {
             fine,
             ring: 2.0 * g.contact_time(),
         };
-        let mut r = Ros2::<2, 1, 1, 0, (), i8>::new(g, 0.0, [0.0, v0], (), steps);
+        let mut r = Ros2::<2, 1, 1, (), i8>::new(g, 0.0, [0.0, v0], (), steps);
         r.advance_to(g, g.beta / v0 + 2.0 * g.contact_time(), ())
             .unwrap();
         assert_eq!(r.stats().contact_changes[0], 2);
