@@ -284,32 +284,39 @@ impl MeshModel {
     }
 
     /// Per-slot stiffness and composite error of the drive slots at `pos`,
-    /// and the slot count. The stiffness and the profile error come from one
-    /// lookup (see `MeshStiffness::at_with`).
+    /// and the slot count.
     #[inline]
     fn drive_slots(&self, pos: MeshPosition) -> SlotValues {
-        let (value, profile) = self.stiffness.at_with(pos.fraction, &self.profile);
-        let teeth = self.map.teeth(pos);
-        let mut errors = [0.0; MAX_SLOTS];
-        for k in 0..value.count {
-            let (pinion, wheel) = teeth[k];
-            errors[k] =
-                profile[k] + self.index_pinion[pinion as usize] + self.index_wheel[wheel as usize];
-        }
-        (value.slots, errors, value.count)
+        self.side_slots(pos, &self.profile, &self.map.teeth(pos), 1.0)
     }
 
     /// The same of the back slots at back position `pos`: back-flank profile
     /// errors, index errors with the opposite sign.
     #[inline]
     fn back_slots(&self, pos: MeshPosition) -> SlotValues {
-        let (value, profile) = self.stiffness.at_with(pos.fraction, &self.back_profile);
-        let teeth = self.map.back_teeth(pos);
+        self.side_slots(pos, &self.back_profile, &self.map.back_teeth(pos), -1.0)
+    }
+
+    /// One side's slots at its position `pos` holding `teeth`: the stiffness
+    /// and the side's profile error from one lookup (see
+    /// `MeshStiffness::at_with`), the teeth's index errors added with
+    /// `index_sign` (+1 drive, -1 back: a lagging tooth opens its drive gap
+    /// and closes its back one).
+    #[inline]
+    fn side_slots(
+        &self,
+        pos: MeshPosition,
+        profile: &Companion,
+        teeth: &[(u32, u32); MAX_SLOTS],
+        index_sign: f64,
+    ) -> SlotValues {
+        let (value, profile) = self.stiffness.at_with(pos.fraction, profile);
         let mut errors = [0.0; MAX_SLOTS];
         for k in 0..value.count {
             let (pinion, wheel) = teeth[k];
-            errors[k] =
-                profile[k] - self.index_pinion[pinion as usize] - self.index_wheel[wheel as usize];
+            errors[k] = profile[k]
+                + index_sign * self.index_pinion[pinion as usize]
+                + index_sign * self.index_wheel[wheel as usize];
         }
         (value.slots, errors, value.count)
     }

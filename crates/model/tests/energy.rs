@@ -3,8 +3,8 @@
 
 mod common;
 
-use common::{IDEAL, NO_BACKLASH, params};
-use spurdyn_model::{DriveParams, Inputs, IntegratorKind, STATES, Simulation};
+use common::{IDEAL, NO_BACKLASH, params, released};
+use spurdyn_model::{DriveParams, STATES};
 
 /// The undamped drive's energy at `y` with ideal gears at constant mesh
 /// stiffness: kinetic, shafts', bearings' and each mesh's, which is
@@ -89,24 +89,11 @@ fn undamped_free_drive_conserves_energy_over_1000_periods_of_its_slowest_mode() 
 
     let energy = |y: &[f64; STATES]| energy(&p, y);
     let e0 = energy(&y);
-    let inputs = Inputs {
-        motor_torque: 0.0,
-        load_torque: 0.0,
-        omega_ref: 0.0,
-    };
     // The energy error of an explicit method is its accumulated truncation
     // error, a steady drift from the slow mode's (h w)^6 amplitude error: over
     // the 1000 periods it is 5.1e-8 at 1e-4 of the default tolerances and
     // 5.2e-9 at 1e-5 of them.
-    let mut sim = Simulation::from_state(
-        p.clone(),
-        0.0,
-        y,
-        inputs,
-        IntegratorKind::Reference {
-            tolerance_scale: 1e-5,
-        },
-    );
+    let mut sim = released(&p, y, 0.0, 1e-5);
     let period = 1.0 / slowest.frequency_hz;
     let mut worst: f64 = 0.0;
     for k in 1..=1000 {
@@ -142,20 +129,7 @@ fn a_free_rattle_between_both_flanks_conserves_energy_over_many_impacts() {
     y[14 + 3] = mid;
     y[14 + 1] = (1e-2 + rb[1] * mid) / rb[0];
     let e0 = energy(&p, &y);
-    let inputs = Inputs {
-        motor_torque: 0.0,
-        load_torque: 0.0,
-        omega_ref: 0.0,
-    };
-    let mut sim = Simulation::from_state(
-        p.clone(),
-        0.0,
-        y,
-        inputs,
-        IntegratorKind::Reference {
-            tolerance_scale: 1e-5,
-        },
-    );
+    let mut sim = released(&p, y, 0.0, 1e-5);
     let (mut worst, mut back_contacts) = (0.0f64, [0; 2]);
     for k in 1..=2000 {
         sim.advance_to(k as f64 * 5e-5).unwrap();

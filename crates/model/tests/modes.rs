@@ -3,10 +3,9 @@
 
 mod common;
 
-use common::{IDEAL, NO_BACKLASH, params};
+use common::{IDEAL, NO_BACKLASH, params, released};
 use spurdyn_model::modes::{DOF, Flanks};
 use spurdyn_model::signal::amplitude_spectrum;
-use spurdyn_model::{Inputs, IntegratorKind, Simulation};
 
 /// Everything that dissipates or drives, switched off.
 const FREE: &[&str] = &[
@@ -127,20 +126,7 @@ fn free_vibration_spectrum_peaks_at_the_natural_frequencies() {
     let modes = p.modes().unwrap();
     let mut y = p.initial_state(0.0, 0.0, 0.0);
     y[1] += 2e-7; // theta1 - theta0: a twisted input shaft
-    let inputs = Inputs {
-        motor_torque: 0.0005,
-        load_torque: 0.0,
-        omega_ref: 0.0,
-    };
-    let mut sim = Simulation::from_state(
-        p.clone(),
-        0.0,
-        y,
-        inputs,
-        IntegratorKind::Reference {
-            tolerance_scale: 1e-2,
-        },
-    );
+    let mut sim = released(&p, y, 0.0005, 1e-2);
     // Sampled well above the highest mode (91 kHz) so nothing aliases.
     let (rate, n) = (250_000.0, 50_000);
     let mut twist = Vec::with_capacity(n);

@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use spurdyn_model::DriveParams;
+use spurdyn_model::{DriveParams, Inputs, IntegratorKind, STATES, Simulation};
 use spurdyn_scenario::{Edit, Scenario};
 
 /// Overrides that make the drive ideal: no errors, constant stiffness.
@@ -30,4 +30,28 @@ pub fn params(preset: &str, sets: &[&[&str]]) -> Arc<DriveParams> {
         .collect();
     let scenario = Scenario::load(preset, &edits).unwrap();
     Arc::new(DriveParams::new(scenario.resolve().unwrap()))
+}
+
+/// A run of `p` from state `y` at t = 0 under a constant motor torque
+/// `motor_torque` and no load or speed reference, by the reference integrator
+/// at `tolerance_scale` of its tolerances: a drive released from a chosen
+/// state.
+pub fn released(
+    p: &Arc<DriveParams>,
+    y: [f64; STATES],
+    motor_torque: f64,
+    tolerance_scale: f64,
+) -> Simulation {
+    let inputs = Inputs {
+        motor_torque,
+        load_torque: 0.0,
+        omega_ref: 0.0,
+    };
+    Simulation::from_state(
+        p.clone(),
+        0.0,
+        y,
+        inputs,
+        IntegratorKind::Reference { tolerance_scale },
+    )
 }
