@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{IDEAL, NO_BACKLASH, params, released};
+use common::{FREE, IDEAL, NO_BACKLASH, params, released};
 use spurdyn_model::{DriveParams, STATES};
 
 /// The undamped drive's energy at `y` with ideal gears at constant mesh
@@ -44,17 +44,6 @@ fn energy(p: &DriveParams, y: &[f64; STATES]) -> f64 {
     kinetic + potential
 }
 
-/// No damping anywhere, no motor or load torque.
-const UNDAMPED_FREE: &[&str] = &[
-    "mesh.damping_ratio=0",
-    "shafts.input.damping_ratio=0",
-    "shafts.mid.damping_ratio=0",
-    "shafts.output.damping_ratio=0",
-    "bearings.damping_ratio=0",
-    "drive={kind=\"torque\",torque_nm=0.0}",
-    "load.torque={kind=\"constant\",torque_nm=0.0}",
-];
-
 #[test]
 fn undamped_free_drive_conserves_energy_over_1000_periods_of_its_slowest_mode() {
     // Ideal gears, no backlash, constant stiffness: a linear conservative system.
@@ -65,7 +54,7 @@ fn undamped_free_drive_conserves_energy_over_1000_periods_of_its_slowest_mode() 
         &[
             IDEAL,
             NO_BACKLASH,
-            UNDAMPED_FREE,
+            FREE,
             &[
                 "load.inertia_kg_m2=1e-5",
                 "shafts.output.diameter_mm=60",
@@ -117,7 +106,7 @@ fn a_free_rattle_between_both_flanks_conserves_energy_over_many_impacts() {
     // impacts keep taking away, spans a few micrometres along its line.
     let p = params(
         "paper-baseline",
-        &[IDEAL, UNDAMPED_FREE, &["pair2.normal_backlash_um=4"]],
+        &[IDEAL, FREE, &["pair2.normal_backlash_um=4"]],
     );
     let mut y = [0.0; STATES];
     // The mid shaft turning back at 5 mm/s along pair 2's line of action and

@@ -3,20 +3,9 @@
 
 mod common;
 
-use common::{IDEAL, NO_BACKLASH, params, released};
+use common::{FREE, IDEAL, NO_BACKLASH, params, released};
 use spurdyn_model::modes::{DOF, Flanks};
 use spurdyn_model::signal::amplitude_spectrum;
-
-/// Everything that dissipates or drives, switched off.
-const FREE: &[&str] = &[
-    "mesh.damping_ratio=0",
-    "shafts.input.damping_ratio=0",
-    "shafts.mid.damping_ratio=0",
-    "shafts.output.damping_ratio=0",
-    "bearings.damping_ratio=0",
-    "drive={kind=\"torque\",torque_nm=0.0}",
-    "load.torque={kind=\"constant\",torque_nm=0.0}",
-];
 
 #[test]
 fn stiff_shafts_and_bearings_leave_the_three_inertia_gear_chain() {

@@ -19,6 +19,18 @@ pub const IDEAL: &[&str] = &[
     "mesh.stiffness_model=constant",
 ];
 
+/// Everything that dissipates or drives, switched off: no damping anywhere,
+/// no motor or load torque.
+pub const FREE: &[&str] = &[
+    "mesh.damping_ratio=0",
+    "shafts.input.damping_ratio=0",
+    "shafts.mid.damping_ratio=0",
+    "shafts.output.damping_ratio=0",
+    "bearings.damping_ratio=0",
+    "drive={kind=\"torque\",torque_nm=0.0}",
+    "load.torque={kind=\"constant\",torque_nm=0.0}",
+];
+
 /// No backlash on either pair.
 pub const NO_BACKLASH: &[&str] = &["pair1.normal_backlash_um=0", "pair2.normal_backlash_um=0"];
 
