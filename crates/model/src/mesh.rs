@@ -275,6 +275,15 @@ impl MeshModel {
         }
     }
 
+    /// The pair's force vector on its wheel, `G = F n + F' n'`, (x, y) in
+    /// the gear's frame, from each side's force `force` (N); the pinion takes
+    /// `-G`.
+    #[inline]
+    pub fn force_vector(&self, force: Sides<f64>) -> [f64; 2] {
+        let [nx, ny] = self.back_line;
+        [nx * force.back, force.drive + ny * force.back]
+    }
+
     /// Both sides' positions at pinion angle `reference + offset` (the parts
     /// kept apart, see [`MeshMap::position_offset`]).
     #[inline]
@@ -333,13 +342,9 @@ impl MeshModel {
             0.0
         };
         let mut spring = Spring {
-            force: 0.0,
-            stiffness: 0.0,
             total,
             error,
-            deepest: 0.0,
-            pressing: 0,
-            energy: 0.0,
+            ..Spring::FREE
         };
         match self.contact {
             ContactModel::PerPair => {

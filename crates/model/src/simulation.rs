@@ -302,7 +302,8 @@ impl Simulation {
 pub fn sample_of(p: &DriveParams, t: f64, y: &State, inputs: &Inputs) -> Sample {
     let mut dy = [0.0; STATES];
     let o: Observation = p.derivative(y, inputs, &mut dy);
-    let [(k1, e1), (k2, e2)] = [0, 1].map(|m| p.meshes[m].drive_values(p.positions(y)[m].drive));
+    let positions = p.positions(y);
+    let [(k1, e1), (k2, e2)] = [0, 1].map(|m| p.meshes[m].drive_values(positions[m].drive));
     let branches = p.branches(y);
     let [_, _, i] = p.ratios;
     let rb = &p.base_radius;

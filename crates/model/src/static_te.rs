@@ -84,8 +84,7 @@ impl MeshModel {
     /// the bearings' compliances summed to `compliance` (m/N, pinion's plus
     /// wheel's). NaN approaches when none exists (a non-finite position).
     fn equilibrium(&self, pos: Sides<MeshPosition>, net: f64, compliance: f64) -> PairEquilibrium {
-        let [nx, ny] = self.back_line;
-        let c2 = ny; // n . n' = cos 2 alpha'
+        let c2 = self.back_line[1]; // n . n' = cos 2 alpha'
         // One side alone: the closed form, kept unless the other side presses.
         let single = if net >= 0.0 {
             let delta = self.static_drive_approach(pos.drive, net);
@@ -121,12 +120,15 @@ impl MeshModel {
                 turning: approach.drive + compliance * (force.drive + c2 * force.back),
                 approach,
                 force,
-                vector: [nx * force.back, force.drive + ny * force.back],
+                vector: self.force_vector(force),
             };
         }
         // Start Newton at the single-side solution: tau, and rho = -compliance G.
         let turning = approach.drive + compliance * (single.drive.1 + c2 * single.back.1);
-        let vector = [nx * single.back.1, single.drive.1 + ny * single.back.1];
+        let vector = self.force_vector(Sides {
+            drive: single.drive.1,
+            back: single.back.1,
+        });
         let start = [turning, -compliance * vector[0], -compliance * vector[1]];
         self.binding_equilibrium(pos, net, compliance, start)
     }
@@ -207,7 +209,7 @@ impl MeshModel {
             turning: z[0],
             approach,
             force,
-            vector: [nx * force.back, force.drive + ny * force.back],
+            vector: self.force_vector(force),
         }
     }
 }

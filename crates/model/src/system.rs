@@ -189,11 +189,7 @@ impl DriveParams {
         }
         // Each pair's force vector on its wheel, G = F n + F' n' (x, y); on
         // the pinion -G.
-        let vectors = [0, 1].map(|m| {
-            let [nx, ny] = self.meshes[m].back_line;
-            let f = meshes[m].sides;
-            [nx * f.back, f.drive + ny * f.back]
-        });
+        let vectors = [0, 1].map(|m| self.meshes[m].force_vector(meshes[m].sides));
         for g in 0..4 {
             let (k, c, m) = (
                 self.bearings[g].stiffness,
