@@ -7,6 +7,27 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
+/// `what PATH: ERROR`, and for a full disk (ENOSPC, a quota) what to do:
+/// the OS's own words ("No space left on device") do not say that the
+/// work so far is kept.
+pub fn io_error(what: &str, path: &Path, e: &std::io::Error) -> String {
+    let hint = match e.kind() {
+        std::io::ErrorKind::StorageFull | std::io::ErrorKind::QuotaExceeded => {
+            " (ENOSPC: the disk holding it is full; free space, then run the same command with --resume)"
+        }
+        _ => "",
+    };
+    format!("{what} {}: {e}{hint}", path.display())
+}
+
+/// Whether an error text is a full disk's (as [`io_error`] or the OS words it).
+pub fn is_disk_full(message: &str) -> bool {
+    message.contains("ENOSPC")
+        || message.contains("No space left on device")
+        || message.contains("os error 28")
+        || message.contains("os error 122")
+}
+
 /// A temporary name next to `path`, unique in this process, with `path`'s
 /// extension (a figure's format follows it).
 fn temporary(path: &Path) -> PathBuf {
@@ -28,8 +49,7 @@ fn temporary(path: &Path) -> PathBuf {
 pub fn through(path: &Path, make: impl FnOnce(&Path) -> Result<(), String>) -> Result<(), String> {
     let temporary = temporary(path);
     let result = make(&temporary).and_then(|()| {
-        std::fs::rename(&temporary, path)
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))
+        std::fs::rename(&temporary, path).map_err(|e| io_error("cannot write", path, &e))
     });
     if result.is_err() {
         let _ = std::fs::remove_file(&temporary);
@@ -48,7 +68,7 @@ pub fn write_with(
             fill(&mut out)?;
             out.flush()
         };
-        written().map_err(|e| format!("cannot write {}: {e}", path.display()))
+        written().map_err(|e| io_error("cannot write", path, &e))
     })
 }
 
@@ -129,9 +149,20 @@ mod tests {
         let path = dir.join("timeseries.csv");
         let e = write_with(&path, full_disk).unwrap_err();
         assert!(
-            e.contains("timeseries.csv") && e.contains("No space"),
+            e.contains("timeseries.csv") && e.contains("No space") && e.contains("ENOSPC"),
             "{e}"
         );
+        assert!(is_disk_full(&e));
+        // The OS's own error for ENOSPC gets the same hint.
+        let os = io_error(
+            "cannot append to",
+            &path,
+            &std::io::Error::from_raw_os_error(28),
+        );
+        assert!(os.contains("ENOSPC") && os.contains("--resume"), "{os}");
+        assert!(!is_disk_full(
+            "cannot write x: Permission denied (os error 13)"
+        ));
         assert!(listing(&dir).is_empty(), "{:?}", listing(&dir));
         // Over an existing file: the old one is kept whole.
         write(&path, "old\n").unwrap();

@@ -22,6 +22,7 @@ use statrs::distribution::{ContinuousCDF, StudentsT};
 use crate::batch::manifest::{Case, Kind, Manifest, Shard, case_id};
 use crate::batch::rows::{METRICS, Row};
 use crate::batch::{self, Execution};
+use crate::outdir::Owner;
 use crate::plot::{Curve, Figure, Panel, SIZE, Series, write_figure};
 use crate::plot_cmd::PlotArgs;
 use crate::run::{DynamicArgs, Write};
@@ -74,6 +75,9 @@ pub struct CompareArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Stop after this many runs, as an interruption would (for tests).
+    #[arg(long, hide = true)]
+    stop_after: Option<usize>,
 }
 
 /// Parses a seed list given to `option` (`--seeds`): `FIRST:LAST`
@@ -99,6 +103,12 @@ pub fn seeds(option: &str, text: &str) -> Result<Vec<u64>, String> {
             .map(|s| s.trim().parse().map_err(|_| bad()))
             .collect::<Result<_, _>>()?,
     };
+    if let Some(s) = seeds.iter().find(|s| **s > i64::MAX as u64) {
+        return Err(format!(
+            "{option} {text}: seed {s} is beyond the largest error_seed, {} (a TOML integer)",
+            i64::MAX
+        ));
+    }
     let mut unique = seeds.clone();
     unique.sort_unstable();
     unique.dedup();
@@ -346,36 +356,60 @@ pub fn run(args: &CompareArgs) -> Result<String, String> {
         .enumerate()
         .map(|(k, s)| Case::new(case_id(k, seeds.len()), vec![s.to_string()]))
         .collect();
-    let execution = Execution {
-        threads: args.threads,
-        resume: args.resume,
-        force: args.force,
-        quiet: args.quiet,
-        stop_after: None,
-    };
+    let sides = [("a", a, args.static_a), ("b", b, args.static_b)];
+    let mut manifests = Vec::new();
+    for (name, scenario, static_te) in sides {
+        let manifest = side(args, scenario, static_te, &cases)?;
+        batch::check(&manifest)
+            .map_err(|e| format!("side {} (--scenario {scenario}): {e}", name.to_uppercase()))?;
+        manifests.push(manifest);
+    }
+    // Held until the comparison is written: a second compare on this --out
+    // is refused, not run beside this one.
+    let _lock = crate::outdir::take(&args.out, Owner::Comparison, args.force)?;
     let mut rows = Vec::new();
     let mut report = String::new();
     let mut integrators = Vec::new();
-    for (name, scenario, static_te) in [("a", a, args.static_a), ("b", b, args.static_b)] {
-        let manifest = side(args, scenario, static_te, &cases)?;
+    for ((name, scenario, _), manifest) in sides.into_iter().zip(&manifests) {
         integrators.push(manifest.integrator.clone());
         let dir = args.out.join(name);
-        let side_rows = batch::run(&manifest, &dir, execution)?;
+        let lock = crate::outdir::take(&dir, Owner::Batch(Kind::Montecarlo), args.force)?;
+        // A side not started when the comparison was interrupted starts now.
+        let execution = Execution {
+            threads: args.threads,
+            resume: args.resume && dir.join(crate::batch::manifest::FILE).is_file(),
+            force: args.force,
+            quiet: args.quiet,
+            stop_after: args.stop_after,
+        };
+        let side_rows = batch::run(manifest, &lock, execution)?;
         report.push_str(&format!(
             "{name} ({scenario}): {}\n",
-            batch::summary_line(&manifest, &side_rows, &dir, "gear sets")
+            batch::summary_line(manifest, &side_rows, &dir, "gear sets")
         ));
+        batch::failures(&side_rows).map_err(|e| {
+            format!(
+                "side {} (--scenario {scenario}): {e}\n{report}",
+                name.to_uppercase()
+            )
+        })?;
         rows.push(side_rows);
     }
     if args.shard.is_some() {
         report.push_str("a shard: merge each side's shards, then --resume on the merged directory writes the comparison");
         return Ok(report);
     }
+    // Every run succeeded (checked above); a metric that is not a number in
+    // some run (a peak beyond the window's resolution) is left out rather
+    // than averaged into NaN.
     let metrics: BTreeMap<&str, Paired> = METRICS
         .iter()
         .filter_map(|m| {
             let (_, x, y) = pairs(&m.name, &seeds, &rows[0], &rows[1]);
-            paired(&x, &y).map(|p| (m.name.as_str(), p))
+            let finite = x.len() == seeds.len() && x.iter().chain(&y).all(|v| v.is_finite());
+            paired(&x, &y)
+                .filter(|_| finite)
+                .map(|p| (m.name.as_str(), p))
         })
         .collect();
     let json = Report {
@@ -405,12 +439,19 @@ pub fn run(args: &CompareArgs) -> Result<String, String> {
             p.ratio,
             p.ci95[0],
             p.ci95[1],
-            p.correlation,
+            // Undefined when a side does not vary: an empty field, not NaN.
+            if p.correlation.is_finite() {
+                p.correlation.to_string()
+            } else {
+                String::new()
+            },
             p.verdict
         ));
     }
     write("compare.csv", csv)?;
+    let mut written = vec!["compare.json", "compare.csv"];
     if let Some(p) = metrics.get("lte_pp_rad") {
+        written.push("compare.png");
         let (paired_seeds, x, y) = pairs("lte_pp_rad", &seeds, &rows[0], &rows[1]);
         let title = format!(
             "LTE p-p of {b} - {a} over {} gear sets: {:+.2} % [{:+.2}, {:+.2}] ({})",
@@ -428,7 +469,8 @@ pub fn run(args: &CompareArgs) -> Result<String, String> {
     }
     report.push_str(&overlays(&args.out, &cases[0], seeds[0], a, b)?);
     report.push_str(&format!(
-        "wrote compare.json, compare.csv and compare.png in {}",
+        "wrote {} in {}",
+        written.join(", "),
         args.out.display()
     ));
     Ok(report)
@@ -500,7 +542,14 @@ mod tests {
     fn seeds_parse_ranges_and_lists() {
         assert_eq!(seeds("--seeds", "1:4"), Ok(vec![1, 2, 3, 4]));
         assert_eq!(seeds("--seeds", "7, 3,9"), Ok(vec![7, 3, 9]));
-        for bad in ["4:1", "a:b", "1,1", "", "1:200000"] {
+        for bad in [
+            "4:1",
+            "a:b",
+            "1,1",
+            "",
+            "1:200000",
+            "9223372036854775807:9223372036854775808",
+        ] {
             assert!(
                 seeds("--seeds", bad).unwrap_err().starts_with("--seeds"),
                 "{bad}"

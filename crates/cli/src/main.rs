@@ -16,6 +16,7 @@ mod merge;
 mod modes;
 mod montecarlo;
 mod optimize;
+mod outdir;
 mod params;
 mod plot;
 mod plot_cmd;

@@ -9,6 +9,7 @@ use clap::Args;
 
 use crate::batch::manifest::{Kind, Manifest};
 use crate::batch::rows::{RowFile, select};
+use crate::outdir::Owner;
 
 /// Arguments of `spurdyn merge`.
 #[derive(Debug, Args)]
@@ -22,7 +23,7 @@ pub struct MergeArgs {
 }
 
 fn copy_tree(from: &Path, to: &Path) -> Result<(), String> {
-    std::fs::create_dir_all(to).map_err(|e| format!("cannot create {}: {e}", to.display()))?;
+    std::fs::create_dir_all(to).map_err(|e| crate::atomic::io_error("cannot create", to, &e))?;
     let entries =
         std::fs::read_dir(from).map_err(|e| format!("cannot read {}: {e}", from.display()))?;
     for entry in entries {
@@ -94,9 +95,7 @@ pub fn run(args: &MergeArgs) -> Result<String, String> {
     }
     // The merged directory is a batch directory like any other: locked for
     // the whole merge, and never another batch's.
-    std::fs::create_dir_all(&args.out)
-        .map_err(|e| format!("cannot create --out {}: {e}", args.out.display()))?;
-    let _lock = crate::batch::lock::DirLock::acquire(&args.out)?;
+    let _lock = crate::outdir::take(&args.out, Owner::Batch(whole.kind), false)?;
     crate::batch::claim(&whole, &args.out, false).map_err(|_| {
         format!(
             "--out {}: holds another batch or other files; merge into an empty directory (or one holding this same merged batch)",

@@ -88,7 +88,7 @@ pub fn statistics(values: &[f64]) -> Option<Statistics> {
 /// Most gear sets one `montecarlo` runs: `batch.json` lists every case
 /// (about 83 B each, 8 MB at the bound) and the batch reads it whole; a
 /// larger study is several batches with disjoint `--seed0` ranges.
-pub const MAX_SAMPLES: usize = 100_000;
+pub const MAX_SAMPLES: usize = batch::MAX_CASES;
 
 /// Checks `--samples` and `--seed0`.
 fn check_samples(samples: usize, seed0: u64) -> Result<(), String> {
@@ -102,8 +102,14 @@ fn check_samples(samples: usize, seed0: u64) -> Result<(), String> {
     }
     seed0
         .checked_add(samples as u64 - 1)
+        .filter(|last| *last <= i64::MAX as u64)
         .map(|_| ())
-        .ok_or_else(|| format!("--seed0 {seed0}: seed0 + samples exceeds the seed range"))
+        .ok_or_else(|| {
+            format!(
+                "--seed0 {seed0}: its {samples} gear sets run past the largest error_seed, {} (a TOML integer)",
+                i64::MAX
+            )
+        })
 }
 
 /// Runs `spurdyn montecarlo`.
@@ -123,8 +129,7 @@ pub fn run(args: &MonteCarloArgs) -> Result<String, String> {
         cases,
         "lte_pp_rad",
     )?;
-    let rows = batch::run(&manifest, &args.batch.out, args.batch.execution()?)?;
-    finish(&manifest, &rows, &args.batch.out)
+    args.batch.run(&manifest, "--samples/--seed0", finish)
 }
 
 /// Writes the whole batch's statistics and histogram (not for a shard) and reports.
@@ -167,7 +172,7 @@ pub fn finish(manifest: &Manifest, rows: &[Row], dir: &Path) -> Result<String, S
             path.display()
         ));
     }
-    Ok(report)
+    batch::outcome(report, rows)
 }
 
 #[cfg(test)]

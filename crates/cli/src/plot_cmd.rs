@@ -182,14 +182,19 @@ fn read_points(source: &Source, x: &str, y: &str) -> Result<Vec<(f64, f64)>, Str
     let mut points = Vec::new();
     for (n, line) in lines {
         let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        // A row longer or shorter than the header is a torn or mixed file,
+        // whose columns cannot be trusted to line up.
+        if fields.len() != names.len() {
+            return Err(format!(
+                "{file} line {}: {} fields where the header has {}",
+                n + 1,
+                fields.len(),
+                names.len()
+            ));
+        }
         let value = |i: usize, column: &str| -> Result<f64, String> {
-            let field = fields.get(i).ok_or_else(|| {
-                format!(
-                    "{file} line {}: {} fields, no value for {column}",
-                    n + 1,
-                    fields.len()
-                )
-            })?;
+            // In range: the row has as many fields as the header.
+            let field = fields[i];
             field
                 .parse::<f64>()
                 .ok()
@@ -832,7 +837,9 @@ mod tests {
             quiet: true,
             stop_after: None,
         };
-        crate::batch::run(&batch, &dir, execution).unwrap();
+        // Unchecked (batch::check would refuse -5 up front): its case fails.
+        let lock = crate::batch::lock::DirLock::create(&dir).unwrap();
+        crate::batch::run(&batch, &lock, execution).unwrap();
         // A case whose time series went missing is left out too.
         std::fs::remove_file(dir.join("cases/case-0003/timeseries.csv")).unwrap();
         let found = sweep_sources(&dir).unwrap();

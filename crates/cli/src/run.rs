@@ -82,20 +82,24 @@ impl Mode {
     }
 }
 
+/// Loads and validates `source` with `edits` and `--t-end` (as `run.t_end_s`, last).
+pub fn load(source: &str, edits: &[Edit], t_end: Option<f64>) -> Result<Scenario, String> {
+    let mut edits = edits.to_vec();
+    if let Some(t) = t_end {
+        edits.push(Edit::new("run.t_end_s", t).by(format!("--t-end {t}")));
+    }
+    Scenario::load(source, &edits).map_err(|e| e.to_string())
+}
+
 /// Loads `source` with `edits` (and `--t-end` as `run.t_end_s`) and resolves it.
 pub fn resolve(
     source: &str,
     edits: &[Edit],
     t_end: Option<f64>,
 ) -> Result<Arc<DriveParams>, String> {
-    let mut edits = edits.to_vec();
-    if let Some(t) = t_end {
-        edits.push(Edit::new("run.t_end_s", t).by(format!("--t-end {t}")));
-    }
-    Scenario::load(source, &edits)
-        .and_then(|scenario| scenario.resolve())
-        .map(|resolved| Arc::new(DriveParams::new(resolved)))
-        .map_err(|e| e.to_string())
+    let scenario = load(source, edits, t_end)?;
+    let resolved = scenario.resolve().map_err(|e| e.to_string())?;
+    Ok(Arc::new(DriveParams::new(resolved)))
 }
 
 /// A finished run: its metrics and counters. Its samples are not kept: they
@@ -191,7 +195,7 @@ pub fn execute(
     let made = match output {
         Some(o) if !o.dir.exists() => {
             std::fs::create_dir_all(o.dir)
-                .map_err(|e| format!("cannot create {}: {e}", o.dir.display()))?;
+                .map_err(|e| crate::atomic::io_error("cannot create", o.dir, &e))?;
             Some(o.dir)
         }
         _ => None,
@@ -282,7 +286,7 @@ fn write_timeseries(
     path: &Path,
     compute: impl FnOnce(Each) -> Result<Run, String>,
 ) -> Result<Run, String> {
-    let cannot = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
+    let cannot = |e: std::io::Error| crate::atomic::io_error("cannot write", path, &e);
     let mut run = None;
     crate::atomic::through(path, |temporary| {
         let mut out = BufWriter::new(File::create(temporary).map_err(cannot)?);

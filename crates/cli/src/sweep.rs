@@ -11,6 +11,7 @@ use crate::ScenarioArgs;
 use crate::batch::manifest::{Case, Kind, Manifest, Shard, case_id};
 use crate::batch::rows::{METRICS, Row, is_metric};
 use crate::batch::{self, Execution};
+use crate::outdir::Owner;
 use crate::run::{DynamicArgs, Write};
 
 /// The batch options shared by `sweep` and `montecarlo`.
@@ -65,6 +66,22 @@ impl BatchArgs {
             quiet: self.quiet,
             stop_after: self.stop_after,
         })
+    }
+
+    /// Checks `manifest` (an error names `option`, what defines its cases),
+    /// takes --out and runs it; `finish` writes the batch's own files and
+    /// reports, with --out still held. Failed runs make it an error.
+    pub fn run(
+        &self,
+        manifest: &Manifest,
+        option: &str,
+        finish: fn(&Manifest, &[Row], &Path) -> Result<String, String>,
+    ) -> Result<String, String> {
+        let execution = self.execution()?;
+        batch::check(manifest).map_err(|e| format!("{option}: {e}"))?;
+        let lock = crate::outdir::take(&self.out, Owner::Batch(manifest.kind), execution.force)?;
+        let rows = batch::run(manifest, &lock, execution)?;
+        finish(manifest, &rows, &self.out)
     }
 
     /// The manifest of a batch of `kind` over `columns` and `cases`.
@@ -135,6 +152,12 @@ fn values(
                     "--values{option} {list:?}: expected a comma-separated list of values"
                 ));
             }
+            if let Some(twice) = v.iter().enumerate().find(|(i, x)| v[..*i].contains(x)) {
+                return Err(format!(
+                    "--values{option} {list:?}: the value {} is given twice",
+                    twice.1
+                ));
+            }
             Ok(v)
         }
         (None, Some(r)) => {
@@ -149,6 +172,7 @@ fn values(
             if n == 0 {
                 return Err(bad());
             }
+            batch::check_count(Some(n), &format!("--range{option} {r}"))?;
             // Whole numbers stay whole (seeds, tooth counts) when the steps are.
             if let (Ok(a), Ok(b)) = (a_text.trim().parse::<i64>(), b_text.trim().parse::<i64>()) {
                 let steps = n.saturating_sub(1).max(1) as i64;
@@ -222,6 +246,10 @@ pub fn run(args: &SweepArgs) -> Result<String, String> {
         ),
         Some(p2) => {
             let second = values(&args.values2, &args.range2, "2")?;
+            batch::check_count(
+                first.len().checked_mul(second.len()),
+                "--param and --param2",
+            )?;
             (
                 vec![args.param.clone(), p2.clone()],
                 first
@@ -240,8 +268,11 @@ pub fn run(args: &SweepArgs) -> Result<String, String> {
     let manifest = args
         .batch
         .manifest(Kind::Sweep, columns, cases, &args.metric)?;
-    let rows = batch::run(&manifest, &args.batch.out, args.batch.execution()?)?;
-    finish(&manifest, &rows, &args.batch.out)
+    let option = match &args.param2 {
+        None => format!("--param {}", args.param),
+        Some(p2) => format!("--param {} / --param2 {p2}", args.param),
+    };
+    args.batch.run(&manifest, &option, finish)
 }
 
 /// Writes the whole sweep's chart (not for a shard) and reports.
@@ -252,7 +283,7 @@ pub fn finish(manifest: &Manifest, rows: &[Row], dir: &Path) -> Result<String, S
         crate::batch_charts::sweep_chart(&chart, manifest, rows)?;
         report.push_str(&format!(" and {}", chart.display()));
     }
-    Ok(report)
+    batch::outcome(report, rows)
 }
 
 #[cfg(test)]

@@ -185,7 +185,11 @@ fn shards_merged_equal_the_unsharded_run_byte_for_byte() {
             ok(&strs(&seed_sweep("1:2:2", &d, &[])));
             again[last] = d.display().to_string();
             let err = fails(&strs(&again));
-            assert!(err.contains("holds another batch"), "{err}");
+            // Another batch of its kind, or of another kind.
+            assert!(
+                err.contains("holds another batch") || err.contains("holds the results of a sweep"),
+                "{err}"
+            );
             assert_eq!(
                 listing(&d),
                 [".lock", "batch.json", "cases", "sweep.csv", "sweep.png"]
@@ -277,21 +281,19 @@ fn bad_batch_arguments_name_the_argument() {
         let e = fails(&strs(&sweep(args)));
         assert!(e.contains(option) && e.contains(detail), "{args:?}: {e}");
     }
-    // A value the scenario rejects fails its own case only.
-    let report = ok(&strs(&sweep(&[
+    // A value the scenario rejects is refused before any case runs (issue
+    // 28: a batch whose case could never run is no result), naming it.
+    let e = fails(&strs(&sweep(&[
         "--param",
         "pair1.normal_backlash_um",
         "--values",
         "10,-5",
     ])));
-    assert!(report.contains("(1 failed)"), "{report}");
-    let csv = String::from_utf8(read(&out.join("sweep.csv"))).unwrap();
-    let failed = csv.lines().nth(2).unwrap();
     assert!(
-        failed.starts_with("case-0001,-5,error,") && failed.contains("normal_backlash_um"),
-        "{failed}"
+        e.contains("--param pair1.normal_backlash_um") && e.contains("-5 is out of range"),
+        "{e}"
     );
-    assert!(csv.lines().nth(1).unwrap().contains(",ok,"));
+    assert!(!out.exists(), "nothing written: {e}");
 }
 
 #[test]

@@ -301,20 +301,34 @@ fn plot_spectrum_overlays_runs_and_marks_the_first_runs_frequencies() {
 fn plot_sweep_overlays_the_cases_that_ran() {
     let dir = temp_dir("sweep");
     let sweep = dir.join("sweep");
-    let out = spurdyn(&[
-        "sweep",
-        "--static",
-        "--t-end",
-        "1.5",
-        "--param",
-        "pair1.normal_backlash_um",
-        "--values",
-        "10,-5,20",
-        "--quiet",
-        "--out",
-        text(&sweep),
-    ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    // The middle case fails at run time: its directory is blocked by a file
+    // (the sweep then fails, keeping the other two).
+    let run = |more: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            "--static",
+            "--t-end",
+            "1.5",
+            "--param",
+            "pair1.normal_backlash_um",
+            "--values",
+            "10,15,20",
+            "--quiet",
+            "--out",
+            text(&sweep),
+        ];
+        args.extend_from_slice(more);
+        spurdyn(&args)
+    };
+    assert_eq!(run(&["--stop-after", "0"]).status.code(), Some(1));
+    std::fs::create_dir_all(sweep.join("cases")).unwrap();
+    std::fs::write(sweep.join("cases").join("case-0001"), "blocked").unwrap();
+    let out = run(&["--resume"]);
+    assert!(
+        stderr(&out).contains("1 of 3 runs failed"),
+        "{}",
+        stderr(&out)
+    );
     for (option, name) in [(None, "lte.png"), (Some("--spectrum"), "spec.png")] {
         let png = dir.join(name);
         let mut args = vec!["plot", "--sweep", text(&sweep), "--out", text(&png)];
@@ -330,7 +344,7 @@ fn plot_sweep_overlays_the_cases_that_ran() {
             "{report}"
         );
         assert!(
-            report.contains("skipped case-0001 (pair1.normal_backlash_um = -5): it failed:"),
+            report.contains("skipped case-0001 (pair1.normal_backlash_um = 15): it failed:"),
             "{report}"
         );
         assert_eq!(png_size(&png), (1000, 600), "{name}");

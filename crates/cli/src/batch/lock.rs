@@ -6,7 +6,7 @@
 
 use std::fs::{File, OpenOptions, TryLockError};
 use std::io::{Read, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The lock file's name in a batch directory.
 pub const FILE: &str = ".lock";
@@ -15,9 +15,22 @@ pub const FILE: &str = ".lock";
 #[derive(Debug)]
 pub struct DirLock {
     _file: File,
+    dir: PathBuf,
 }
 
 impl DirLock {
+    /// Creates `dir` if missing and takes its lock.
+    pub fn create(dir: &Path) -> Result<Self, String> {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| crate::atomic::io_error("cannot create --out", dir, &e))?;
+        Self::acquire(dir)
+    }
+
+    /// The directory held.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
     /// Takes the lock of `dir` (which exists) or says who holds it.
     pub fn acquire(dir: &Path) -> Result<Self, String> {
         let path = dir.join(FILE);
@@ -55,6 +68,9 @@ impl DirLock {
             super::command_line()
         )
         .map_err(fail)?;
-        Ok(Self { _file: file })
+        Ok(Self {
+            _file: file,
+            dir: dir.to_path_buf(),
+        })
     }
 }

@@ -201,15 +201,6 @@ impl Manifest {
         }
     }
 
-    /// The option that defines the cases, for messages.
-    pub fn definition_option(&self) -> String {
-        match self.kind {
-            Kind::Sweep => format!("--param {}", self.columns.join(" / --param2 ")),
-            Kind::Montecarlo => "--samples/--seed0".to_string(),
-            Kind::Study => "the study file's cases".to_string(),
-        }
-    }
-
     /// The cases of this directory's shard.
     pub fn shard_cases(&self) -> Vec<&Case> {
         self.cases

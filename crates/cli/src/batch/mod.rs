@@ -22,6 +22,7 @@ use rayon::prelude::*;
 
 use crate::progress::Progress;
 use crate::run;
+use lock::DirLock;
 use manifest::{Case, Manifest};
 use rows::{Row, RowFile};
 
@@ -86,101 +87,113 @@ fn run_case(manifest: &Manifest, case: &Case, dir: &Path) -> Row {
     Row::new(case, result)
 }
 
-/// Checks that the cases can be built at all: when every case's scenario is
-/// rejected the batch's definition is wrong (an unknown key, say), which is
-/// the user's error to hear at once; a few rejected values are recorded as
-/// failed rows instead.
-fn check_definition(manifest: &Manifest) -> Result<(), String> {
-    let mut first_error = None;
-    for case in &manifest.cases {
-        let scenario = case.edits(manifest).and_then(|edits| {
-            spurdyn_scenario::Scenario::load(case.scenario(manifest), &edits)
-                .map_err(|e| e.to_string())
-        });
-        match scenario {
-            Ok(_) => return Ok(()),
-            Err(e) if first_error.is_none() => first_error = Some(e.to_string()),
-            Err(_) => {}
-        }
+/// Most cases one batch runs: `batch.json` lists every case (about 83 B
+/// each, 8 MB at the bound) and the batch reads it whole; a larger study is
+/// several batches (disjoint seeds, or shards of a smaller grid).
+pub const MAX_CASES: usize = 100_000;
+
+/// Refuses a batch of more than [`MAX_CASES`] cases before any is built;
+/// `count` is the product of the case counts of the batch's dimensions
+/// (None when it overflows), `option` what the user gave.
+pub fn check_count(count: Option<usize>, option: &str) -> Result<(), String> {
+    match count {
+        Some(n) if n <= MAX_CASES => Ok(()),
+        n => Err(format!(
+            "{option}: {} runs, more than the {MAX_CASES} one batch holds (its batch.json lists every case); split it into several batches",
+            n.map_or("more than 2^64".to_string(), |n| n.to_string())
+        )),
     }
-    Err(format!(
-        "{}: no case builds a valid scenario: {}",
-        manifest.definition_option(),
-        first_error.unwrap_or_else(|| "there are no cases".into())
-    ))
 }
 
-/// The files a batch writes in its directory (besides the lock), which
-/// `--force` deletes.
-const BATCH_FILES: &[&str] = &[
-    manifest::FILE,
-    "sweep.csv",
-    "montecarlo.csv",
-    "cases",
-    "sweep.png",
-    "histogram.png",
-    "statistics.json",
-    "study.csv",
-    "REPORT.md",
-    "report.json",
-    "figures",
-    "verify",
-    "verify-reference.md",
-    "verify-reference.json",
-    "optimize",
-];
+/// A case for messages: `error_seed = 5` (sweeps, Monte Carlo), or the
+/// study unit and seed of its id.
+fn describe(manifest: &Manifest, case: &Case) -> String {
+    if case.own.is_some() {
+        // A study's case: `UNIT.sSEED`.
+        return match case.id.rsplit_once(".s") {
+            Some((unit, seed)) => format!("unit {unit} at seed {seed}"),
+            None => case.id.clone(),
+        };
+    }
+    manifest
+        .columns
+        .iter()
+        .zip(&case.values)
+        .map(|(k, v)| format!("{k} = {v}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
 
-/// Makes `dir` (locked) this batch's: an empty directory or one of the same
-/// batch is used as it is; another batch's files or any other files are
-/// refused, unless `force`, which deletes the batch files first.
-pub fn claim(manifest: &Manifest, dir: &Path, force: bool) -> Result<(), String> {
-    let entries: Vec<String> = std::fs::read_dir(dir)
-        .and_then(|entries| {
-            entries
-                .map(|e| e.map(|e| e.file_name().to_string_lossy().into_owned()))
-                .collect()
+/// Checks every case before the first run, so that no batch ends, hours
+/// later, with runs that never could have run: each case's scenario is
+/// loaded and validated (the keys and ranges of every value), and each
+/// distinct design (the case's edits but the error seed, which moves only
+/// the error phases) is resolved once (its stiffness tables and the design
+/// checks that need them). The error names the first case that fails.
+pub fn check(manifest: &Manifest) -> Result<(), String> {
+    check_count(Some(manifest.cases.len()), "the batch")?;
+    if manifest.cases.is_empty() {
+        return Err("there are no cases".into());
+    }
+    let fail = |case: &Case, e: String| format!("{}: {e}", describe(manifest, case));
+    let loaded: Vec<Result<String, String>> = manifest
+        .cases
+        .par_iter()
+        .map(|case| {
+            case.mode(manifest).map_err(|e| fail(case, e))?;
+            let edits = case.edits(manifest).map_err(|e| fail(case, e))?;
+            run::load(case.scenario(manifest), &edits, manifest.t_end)
+                .map_err(|e| fail(case, e))?;
+            Ok(design_of(manifest, case))
         })
-        .map_err(|e| format!("cannot read --out {}: {e}", dir.display()))?;
-    let mut others: Vec<&String> = entries.iter().filter(|e| *e != lock::FILE).collect();
-    if others.is_empty() || Manifest::read(dir).is_ok_and(|m| m == *manifest) {
+        .collect();
+    let mut designs = std::collections::BTreeMap::new();
+    for (case, design) in manifest.cases.iter().zip(loaded) {
+        designs.entry(design?).or_insert(case);
+    }
+    designs.into_par_iter().try_for_each(|(_, case)| {
+        case.edits(manifest)
+            .and_then(|edits| run::resolve(case.scenario(manifest), &edits, manifest.t_end))
+            .map(|_| ())
+            .map_err(|e| fail(case, e))
+    })
+}
+
+/// What decides a case's design: its scenario and edits but the error seed.
+fn design_of(manifest: &Manifest, case: &Case) -> String {
+    let columns = manifest
+        .columns
+        .iter()
+        .zip(&case.values)
+        .filter(|(k, _)| k.as_str() != "error_seed")
+        .map(|(k, v)| format!("{k}={v}"));
+    let own = case.own.iter().flat_map(|o| o.sets.iter().cloned());
+    std::iter::once(case.scenario(manifest).to_string())
+        .chain(own.filter(|s| !s.starts_with("error_seed=")))
+        .chain(columns)
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Makes `dir` (taken with [`crate::outdir::take`]) this batch's: an empty
+/// directory or one of the same batch is used as it is; another batch of
+/// its kind is refused unless `force`, which deletes spurdyn's files first.
+pub fn claim(manifest: &Manifest, dir: &Path, force: bool) -> Result<(), String> {
+    let empty = std::fs::read_dir(dir)
+        .map_err(|e| crate::atomic::io_error("cannot read --out", dir, &e))?
+        .flatten()
+        .all(|e| e.file_name() == lock::FILE);
+    if empty || Manifest::read(dir).is_ok_and(|m| m == *manifest) {
         return Ok(());
     }
-    if !force {
-        others.sort();
-        let what = if dir.join(manifest::FILE).exists() {
-            format!("another batch (its {} differs)", manifest::FILE)
-        } else {
-            format!(
-                "files ({})",
-                others
-                    .iter()
-                    .take(3)
-                    .map(|s| s.as_str())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )
-        };
-        return Err(format!(
-            "--out {} already holds {what}: use --resume to continue the same batch, --force to delete the old batch's files ({}) first, or a new --out",
-            dir.display(),
-            BATCH_FILES.join(", ")
-        ));
+    if force {
+        return crate::outdir::clear(dir);
     }
-    for name in BATCH_FILES {
-        let path = dir.join(name);
-        let removed = if path.is_dir() {
-            std::fs::remove_dir_all(&path)
-        } else {
-            std::fs::remove_file(&path)
-        };
-        match removed {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                return Err(format!("--force: cannot delete {}: {e}", path.display()));
-            }
-            _ => {}
-        }
-    }
-    Ok(())
+    Err(format!(
+        "--out {} already holds another batch (its {} differs): use --resume to continue the same batch, --force to delete the old batch's files first, or a new --out",
+        dir.display(),
+        manifest::FILE,
+    ))
 }
 
 /// Runs `work` on a pool of `threads` workers (`--threads`), or on rayon's
@@ -216,16 +229,19 @@ pub fn command_line() -> String {
         .join(" ")
 }
 
-/// Runs `manifest` (this shard of it) into `dir`; returns the rows of the
-/// shard's cases, sorted. The rows file is complete and sorted afterwards.
-pub fn run(manifest: &Manifest, dir: &Path, execution: Execution) -> Result<Vec<Row>, String> {
-    for case in &manifest.cases {
-        case.mode(manifest)?;
-    }
-    check_definition(manifest)?;
-    std::fs::create_dir_all(dir)
-        .map_err(|e| format!("cannot create --out {}: {e}", dir.display()))?;
-    let _lock = lock::DirLock::acquire(dir)?;
+/// The command that continues this interrupted one: its own command line,
+/// with `--resume` added unless it has it.
+pub fn continue_with(resuming: bool) -> String {
+    let line = command_line();
+    if resuming { line } else { line + " --resume" }
+}
+
+/// Runs `manifest` (this shard of it, checked with [`check`]) into the
+/// directory `lock` holds; returns the rows of the shard's cases, sorted.
+/// The rows file is complete and sorted afterwards. `--resume` keeps the
+/// finished runs and runs the missing and the failed ones.
+pub fn run(manifest: &Manifest, lock: &DirLock, execution: Execution) -> Result<Vec<Row>, String> {
+    let dir = lock.dir();
     catch_ctrl_c()?;
     if !execution.resume {
         claim(manifest, dir, execution.force)?;
@@ -236,8 +252,11 @@ pub fn run(manifest: &Manifest, dir: &Path, execution: Execution) -> Result<Vec<
         manifest.check_resumable(dir)?;
         // What a killed run was writing when it died.
         crate::atomic::remove_stale(dir);
-        let done = file.read_finished(manifest)?;
-        // Drop a row torn by the interruption before appending after it.
+        // Failed runs are run again (a full disk since freed, say).
+        let mut done = file.read_finished(manifest)?;
+        done.retain(|r| r.outcome.is_ok());
+        // Drop a row torn by the interruption, and the failed ones, before
+        // appending after them.
         file.rewrite_sorted(&done)?;
         done
     } else {
@@ -278,13 +297,12 @@ pub fn run(manifest: &Manifest, dir: &Path, execution: Execution) -> Result<Vec<
         .map_err(|_| "the rows file lock was poisoned".to_string())?;
     if let Err(e) = outcome {
         return Err(if e == "stopped" && interrupted() {
-            let resume = if execution.resume { "" } else { " --resume" };
             format!(
-                "interrupted: {} of {} cases are kept in {}; continue with: {}{resume}",
+                "interrupted: {} of {} cases are kept in {}; continue with: {}",
                 done.len() + finished.into_inner(),
                 mine.len(),
                 dir.join(manifest.kind.rows_file()).display(),
-                command_line()
+                continue_with(execution.resume)
             )
         } else if e == "stopped" {
             format!(
@@ -309,4 +327,103 @@ pub fn summary_line(manifest: &Manifest, rows: &[Row], dir: &Path, noun: &str) -
         manifest.shard_cases().len(),
         dir.join(manifest.kind.rows_file()).display()
     )
+}
+
+/// `report` when every run of `rows` succeeded, else the failures (first)
+/// and the report as the error.
+pub fn outcome(report: String, rows: &[Row]) -> Result<String, String> {
+    failures(rows)
+        .map(|()| report.clone())
+        .map_err(|e| format!("{e}\n{report}"))
+}
+
+/// `Ok` when every run of `rows` succeeded; else how many failed and why:
+/// the first error of each kind (an error's text with its numbers taken
+/// out, so that one cause over many cases is told once), and what to do.
+/// A result with failed runs is never reported as a success: the rows are
+/// kept, and `--resume` runs the failed ones again.
+pub fn failures(rows: &[Row]) -> Result<(), String> {
+    let errors: Vec<(&str, &str)> = rows
+        .iter()
+        .filter_map(|r| {
+            r.outcome
+                .as_ref()
+                .err()
+                .map(|e| (r.case.as_str(), e.as_str()))
+        })
+        .collect();
+    if errors.is_empty() {
+        return Ok(());
+    }
+    let mut kinds: Vec<(String, &str, &str, usize)> = Vec::new();
+    for (case, error) in &errors {
+        let kind: String = error
+            .chars()
+            .filter(|c| !c.is_ascii_digit())
+            .collect::<String>();
+        match kinds.iter_mut().find(|k| k.0 == kind) {
+            Some(k) => k.3 += 1,
+            None => kinds.push((kind, case, error, 1)),
+        }
+    }
+    let listed: Vec<String> = kinds
+        .iter()
+        .map(|(_, case, error, n)| match n {
+            1 => format!("{case}: {error}"),
+            n => format!("{case} (and {} more like it): {error}", n - 1),
+        })
+        .collect();
+    let disk = if errors.iter().any(|(_, e)| crate::atomic::is_disk_full(e)) {
+        " The disk is full (ENOSPC): free space first."
+    } else {
+        ""
+    };
+    Err(format!(
+        "{} of {} runs failed, so this is no result: {}.{disk} The finished runs are kept: the same command with --resume runs the failed ones again.",
+        errors.len(),
+        rows.len(),
+        listed.join("; ")
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_resume_command_has_one_resume() {
+        let line = command_line();
+        assert_eq!(continue_with(true), line);
+        assert_eq!(continue_with(false), format!("{line} --resume"));
+    }
+
+    #[test]
+    fn failures_tell_each_kind_once_and_the_full_disk() {
+        let row = |case: &str, outcome: Result<Vec<f64>, String>| Row {
+            case: case.into(),
+            values: vec![],
+            outcome,
+        };
+        assert_eq!(failures(&[row("c0", Ok(vec![1.0]))]), Ok(()));
+        let rows = [
+            row("c0", Ok(vec![1.0])),
+            row(
+                "c1",
+                Err("cannot write cases/c1/x.csv: No space left on device (os error 28)".into()),
+            ),
+            row(
+                "c2",
+                Err("cannot write cases/c2/x.csv: No space left on device (os error 28)".into()),
+            ),
+            row("c3", Err("diverged".into())),
+        ];
+        let e = failures(&rows).unwrap_err();
+        assert!(e.starts_with("3 of 4 runs failed"), "{e}");
+        assert!(
+            e.contains("c1 (and 1 more like it)") && e.contains("c3: diverged"),
+            "{e}"
+        );
+        assert!(!e.contains("c2:"), "{e}");
+        assert!(e.contains("ENOSPC") && e.contains("--resume"), "{e}");
+    }
 }

@@ -238,7 +238,7 @@ impl RowFile {
     }
 
     fn fail(&self, e: std::io::Error) -> String {
-        format!("cannot write {}: {e}", self.path.display())
+        crate::atomic::io_error("cannot write", &self.path, &e)
     }
 
     /// Starts an empty file (header only).

@@ -23,7 +23,7 @@ use clap::Args;
 use serde::{Deserialize, Serialize};
 
 use crate::ScenarioArgs;
-use crate::run::{DynamicArgs, Mode};
+use crate::run::{self, DynamicArgs, Mode};
 pub use evaluate::Robust;
 use evaluate::{Constraint, Evaluation, Problem, Tradeoff};
 pub use outputs::{Estimate, Report};
@@ -80,6 +80,10 @@ pub struct OptimizeArgs {
     /// Continue an interrupted run in --out (the same options).
     #[arg(long)]
     resume: bool,
+    /// Delete what spurdyn wrote in --out (another optimization, a study, a
+    /// batch or a comparison) first.
+    #[arg(long, conflicts_with = "resume")]
+    force: bool,
     /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
@@ -183,19 +187,44 @@ fn tradeoff(name: &str, prefer: Prefer, variables: &[Variable]) -> Result<Tradeo
     })
 }
 
-/// Checks that every bound and listed value builds a valid scenario.
+/// Most distinct candidates one optimization evaluates (`--budget`): each
+/// is a line of history.csv, read whole on `--resume`.
+const MAX_BUDGET: usize = 100_000;
+
+/// Checks that every bound and listed value, with `--t-end` and at the
+/// first and last gear set, builds a valid scenario and design, so that a
+/// run the search asks for fails only for what the run itself finds.
 fn check_variables(request: &Request, variables: &[Variable]) -> Result<(), String> {
+    let seeds = [&request.seeds, &request.verify];
+    let extremes: Vec<u64> = seeds
+        .iter()
+        .flat_map(|s| [s.iter().min(), s.iter().max()])
+        .flatten()
+        .copied()
+        .collect();
+    let mut designs: Vec<(String, Vec<String>)> = vec![("the baseline".into(), vec![])];
     for v in variables {
         let values: Vec<String> = match &v.domain {
             Domain::Continuous { lo, hi } => vec![search::text(*lo), search::text(*hi)],
             Domain::Discrete(values) => values.iter().map(|(_, t)| t.clone()).collect(),
         };
         for value in values {
+            let set = format!("{}={value}", v.key);
+            designs.push((format!("--vary {set}"), vec![set]));
+        }
+    }
+    for (what, extra) in designs {
+        for (i, seed) in extremes.iter().enumerate() {
             let mut sets = request.sets.clone();
-            sets.push(format!("{}={value}", v.key));
+            sets.extend(extra.iter().cloned());
+            sets.push(format!("error_seed={seed}"));
             let edits = spurdyn_scenario::Edit::parse_all(&sets).map_err(|e| e.to_string())?;
-            spurdyn_scenario::Scenario::load(&request.scenario, &edits)
-                .map_err(|e| format!("--vary {}={value}: {e}", v.key))?;
+            let checked = if i == 0 {
+                run::resolve(&request.scenario, &edits, request.t_end).map(|_| ())
+            } else {
+                run::load(&request.scenario, &edits, request.t_end).map(|_| ())
+            };
+            checked.map_err(|e| format!("{what} (gear set {seed}): {e}"))?;
         }
     }
     Ok(())
@@ -309,6 +338,8 @@ pub struct Control {
     pub out: PathBuf,
     /// Continue the optimization in `out`.
     pub resume: bool,
+    /// Delete what spurdyn wrote in `out` first.
+    pub force: bool,
     /// No progress lines.
     pub quiet: bool,
     /// Stop after this many new evaluations (tests).
@@ -342,16 +373,27 @@ pub fn run(args: &OptimizeArgs) -> Result<String, String> {
     let control = Control {
         out: args.out.clone(),
         resume: args.resume,
+        force: args.force,
         quiet: args.quiet,
         stop_after: args.stop_after,
     };
     crate::batch::on_threads(args.threads, || execute(&request, &control))?
 }
 
-/// Checks `request` (every error names its option) and runs it in `control.out`.
-pub fn execute(request: &Request, control: &Control) -> Result<String, String> {
-    if request.budget == 0 {
-        return Err("--budget 0: at least one evaluation".into());
+/// A request checked: what the search needs.
+pub struct Prepared {
+    problem: Problem,
+    variables: Vec<Variable>,
+    setup: Setup,
+}
+
+/// Checks `request` before any run (every error names its option).
+pub fn prepare(request: &Request) -> Result<Prepared, String> {
+    if request.budget == 0 || request.budget > MAX_BUDGET {
+        return Err(format!(
+            "--budget {}: 1 to {MAX_BUDGET} evaluations",
+            request.budget
+        ));
     }
     if !crate::batch::rows::is_metric(&request.objective) {
         return Err(format!(
@@ -364,6 +406,26 @@ pub fn execute(request: &Request, control: &Control) -> Result<String, String> {
         .iter()
         .map(|v| variable(v))
         .collect::<Result<_, _>>()?;
+    if let Some((i, v)) = variables
+        .iter()
+        .enumerate()
+        .find(|(i, v)| variables[..*i].iter().any(|w| w.key == v.key))
+    {
+        return Err(format!(
+            "--vary {}: the key {} is varied twice (also by --vary {}); give it once",
+            request.vary[i],
+            v.key,
+            request.vary[variables.iter().position(|w| w.key == v.key).unwrap_or(0)]
+        ));
+    }
+    let combinations = search::combinations(&variables);
+    if combinations.is_none_or(|n| n > request.budget) {
+        return Err(format!(
+            "--vary: the discrete keys' values make {} combinations, more than --budget {}, and each needs one evaluation at least: give fewer values or a larger budget",
+            combinations.map_or("more than 2^64".to_string(), |n| n.to_string()),
+            request.budget
+        ));
+    }
     let pareto = request
         .pareto
         .as_ref()
@@ -397,8 +459,44 @@ pub fn execute(request: &Request, control: &Control) -> Result<String, String> {
         constraints,
         pareto,
     };
-    let setup = setup_of(request);
-    optimize(request, control, &problem, &variables, &setup)
+    Ok(Prepared {
+        problem,
+        variables,
+        setup: setup_of(request),
+    })
+}
+
+/// Checks `request` and runs it in `control.out`.
+pub fn execute(request: &Request, control: &Control) -> Result<String, String> {
+    let prepared = prepare(request)?;
+    optimize(request, control, &prepared)
+}
+
+/// An error when a candidate's runs failed: the search's optimum is then
+/// the best of the candidates that happened to run, which is no result.
+fn failed_candidates(evaluations: &[Evaluation], history: &Path) -> Result<(), String> {
+    let failed: Vec<(usize, &Evaluation)> = evaluations
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| e.error.is_some())
+        .collect();
+    let Some((i, first)) = failed.first() else {
+        return Ok(());
+    };
+    let error = first.error.as_deref().unwrap_or_default();
+    let disk = if crate::atomic::is_disk_full(error) {
+        " The disk is full (ENOSPC): free space first."
+    } else {
+        ""
+    };
+    Err(format!(
+        "{} of {} candidates had failed runs, so no optimum is reported; the first, evaluation {} ({}): {error}.{disk} {} keeps every evaluation: the same command with --resume runs the failed ones again.",
+        failed.len(),
+        evaluations.len(),
+        i + 1,
+        first.point.as_ref().map_or(String::new(), |p| p.join(", ")),
+        history.display()
+    ))
 }
 
 /// What decides the history of `request`.
@@ -430,17 +528,19 @@ pub fn finished(request: &Request, dir: &Path) -> Option<Report> {
     (report.verify_seeds() == request.verify.as_slice()).then_some(report)
 }
 
-fn optimize(
-    request: &Request,
-    control: &Control,
-    problem: &Problem,
-    variables: &[Variable],
-    setup: &Setup,
-) -> Result<String, String> {
+/// Runs the search in `control.out` (held for the whole of it, the
+/// verification included), then writes the outputs.
+fn optimize(request: &Request, control: &Control, prepared: &Prepared) -> Result<String, String> {
+    let Prepared {
+        problem,
+        variables,
+        setup,
+    } = prepared;
     let dir = &control.out;
-    std::fs::create_dir_all(dir)
-        .map_err(|e| format!("cannot create --out {}: {e}", dir.display()))?;
-    let _lock = crate::batch::lock::DirLock::acquire(dir)?;
+    let _lock = crate::outdir::take(dir, crate::outdir::Owner::Optimization, control.force)?;
+    if control.force {
+        crate::outdir::clear(dir)?;
+    }
     crate::batch::catch_ctrl_c()?;
     let seeds = &setup.seeds;
     let history = dir.join(HISTORY);
@@ -455,7 +555,9 @@ fn optimize(
                 dir.display()
             ));
         }
-        let kept = read_history(&history, problem, seeds)?;
+        // Failed evaluations are run again (a full disk since freed, say).
+        let mut kept = read_history(&history, problem, seeds)?;
+        kept.retain(|e| e.error.is_none());
         // Rewrite without a torn last line before appending.
         let mut text = history_header(problem, seeds);
         for (i, e) in kept.iter().enumerate() {
@@ -469,7 +571,7 @@ fn optimize(
     } else {
         if dir.join(SETUP).exists() || history.exists() {
             return Err(format!(
-                "--out {} already holds an optimization: --resume continues it, or give a new --out",
+                "--out {} already holds an optimization: --resume continues it, --force deletes it first, or give a new --out",
                 dir.display()
             ));
         }
@@ -497,7 +599,9 @@ fn optimize(
                     let e = problem.evaluate(Some(point), seeds, problem.mode);
                     file.write_all(history_line(evaluations.len() + 1, &e).as_bytes())
                         .and_then(|_| file.flush())
-                        .map_err(|err| format!("cannot append to {}: {err}", history.display()))?;
+                        .map_err(|err| {
+                            crate::atomic::io_error("cannot append to", &history, &err)
+                        })?;
                     new += 1;
                     e
                 }
@@ -523,10 +627,10 @@ fn optimize(
     match searched {
         Err(e) if e == "interrupted" => {
             return Err(format!(
-                "interrupted: {} evaluations are kept in {}; continue with: {} --resume",
+                "interrupted: {} evaluations are kept in {}; continue with: {}",
                 evaluations.len(),
                 history.display(),
-                crate::batch::command_line()
+                crate::batch::continue_with(control.resume)
             ));
         }
         Err(e) if e == "stopped" => {
@@ -537,6 +641,13 @@ fn optimize(
         Err(e) => return Err(e),
         Ok(()) => {}
     }
+    // The history in the search's order, whatever was resumed or retried.
+    let mut text = history_header(problem, seeds);
+    for (i, e) in evaluations.iter().enumerate() {
+        text.push_str(&history_line(i + 1, e));
+    }
+    crate::atomic::write(&history, text)?;
+    failed_candidates(&evaluations, &history)?;
     outputs::finish(request, problem, &evaluations, dir)
 }
 
@@ -560,6 +671,43 @@ mod tests {
         );
         for bad in ["x", "=1:2", "k=1:1", "k=a:2", "k=1,,2"] {
             assert!(variable(bad).unwrap_err().starts_with("--vary"), "{bad}");
+        }
+        // Combinations are counted, not built: 10^30 overflows to None.
+        let ten = |k: usize| variable(&format!("k{k}=0,1,2,3,4,5,6,7,8,9")).unwrap();
+        let vars: Vec<Variable> = (0..8).map(ten).collect();
+        assert_eq!(search::combinations(&vars), Some(100_000_000));
+        let vars: Vec<Variable> = (0..30).map(ten).collect();
+        assert_eq!(search::combinations(&vars), None);
+    }
+
+    #[test]
+    fn failed_candidates_are_no_result_and_say_how_to_retry() {
+        let evaluation = |x: &str, error: Option<&str>| Evaluation {
+            point: Some(vec![x.to_string()]),
+            seeds: vec![1, 2],
+            values: vec![vec![1.0, 2.0]],
+            objective: 1.5,
+            feasible: error.is_none(),
+            error: error.map(String::from),
+        };
+        let history = Path::new("out/history.csv");
+        let good = [evaluation("0.1", None), evaluation("0.2", None)];
+        assert_eq!(failed_candidates(&good, history), Ok(()));
+        let full = "cannot write out/x.csv: No space left on device (os error 28)";
+        let bad = [
+            evaluation("0.1", None),
+            evaluation("0.2", Some(full)),
+            evaluation("0.3", Some("other")),
+        ];
+        let e = failed_candidates(&bad, history).unwrap_err();
+        for part in [
+            "2 of 3 candidates",
+            "evaluation 2 (0.2)",
+            "ENOSPC",
+            "--resume",
+            "out/history.csv",
+        ] {
+            assert!(e.contains(part), "{part}: {e}");
         }
     }
 

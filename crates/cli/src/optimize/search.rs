@@ -122,6 +122,15 @@ impl CostFunction for Objective<'_, '_> {
     }
 }
 
+/// How many combinations the discrete variables' values make (None beyond
+/// `usize`), counted without building them.
+pub fn combinations(variables: &[Variable]) -> Option<usize> {
+    variables.iter().try_fold(1usize, |n, v| match &v.domain {
+        Domain::Discrete(values) => n.checked_mul(values.len()),
+        Domain::Continuous { .. } => Some(n),
+    })
+}
+
 /// Minimises over `variables` within `budget` distinct evaluations of
 /// `cost`, which returns the objective of a point, `Ok(None)` once the
 /// budget is spent (the caller counts), or an error that stops the search.

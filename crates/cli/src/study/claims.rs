@@ -1,7 +1,8 @@
 //! Deciding a claim: each `[[claim.test]]` rule over the paired seeds gives
 //! a verdict with the numbers behind it; the claim is `reproduced` when every
 //! test is, `opposite` when a test finds the other direction and none
-//! agrees, else `not reproduced`.
+//! agrees, `not resolved` when a test cannot be decided (a unit it reads
+//! has failed runs, or a per cent of a zero mean), else `not reproduced`.
 
 use serde::Serialize;
 
@@ -18,6 +19,9 @@ pub enum Verdict {
     NotReproduced,
     /// The opposite holds, with 95 % confidence.
     Opposite,
+    /// The data cannot decide it: a run it rests on failed, or its rule
+    /// is undefined on them (a per cent of a zero mean).
+    NotResolved,
 }
 
 impl Verdict {
@@ -27,12 +31,15 @@ impl Verdict {
             Verdict::Reproduced => "reproduced",
             Verdict::NotReproduced => "not reproduced",
             Verdict::Opposite => "opposite",
+            Verdict::NotResolved => "not resolved",
         }
     }
 
     /// The verdict of a claim from its tests'.
     pub fn of_all(tests: &[Verdict]) -> Verdict {
-        if !tests.is_empty() && tests.iter().all(|v| *v == Verdict::Reproduced) {
+        if tests.is_empty() || tests.contains(&Verdict::NotResolved) {
+            Verdict::NotResolved
+        } else if !tests.is_empty() && tests.iter().all(|v| *v == Verdict::Reproduced) {
             Verdict::Reproduced
         } else if tests.contains(&Verdict::Opposite) && !tests.contains(&Verdict::Reproduced) {
             Verdict::Opposite
@@ -78,12 +85,24 @@ pub trait Data {
     fn sweep(&self, sweep: &str) -> Vec<(String, f64)>;
 }
 
-/// The pairs where both have a value.
-fn both(a: &Values, b: &Values) -> (Vec<f64>, Vec<f64>) {
-    a.iter()
-        .zip(b)
-        .filter_map(|(x, y)| Some(((*x)?, (*y)?)))
-        .unzip()
+/// A unit's `metric` at every seed, or why no test can rest on it: a
+/// failed run would leave the pairing to the runs that happened to succeed
+/// (failures are not random: they come with the conditions), and a value
+/// that is not a number decides nothing.
+fn complete(data: &dyn Data, unit: &str, metric: &str) -> Result<Vec<f64>, String> {
+    let values = data.values(unit, metric);
+    let failed = values.iter().filter(|v| v.is_none()).count();
+    if failed > 0 {
+        return Err(format!(
+            "{unit}: {failed} of its {} runs failed, so no verdict rests on it",
+            values.len()
+        ));
+    }
+    let values: Vec<f64> = values.into_iter().flatten().collect();
+    match values.iter().find(|v| !v.is_finite()) {
+        Some(v) => Err(format!("{metric} of {unit} is {v} in a run")),
+        None => Ok(values),
+    }
 }
 
 /// A value of metric `metric` for the report: angles in urad, fractions as
@@ -108,14 +127,22 @@ fn pct(v: f64) -> String {
     format!("{v:+.1} %")
 }
 
-fn compare(what: String, a: &Values, b: &Values) -> Result<Comparison, String> {
-    let (x, y) = both(a, b);
-    paired(&x, &y)
-        .map(|paired| Comparison {
-            what: what.clone(),
-            paired,
-        })
-        .ok_or_else(|| format!("{what}: fewer than two seeds where both runs succeeded"))
+/// The paired comparison of `metric_b` of `b` against `metric` of `a`.
+fn compare(
+    what: String,
+    data: &dyn Data,
+    (a, metric): (&str, &str),
+    (b, metric_b): (&str, &str),
+) -> Result<Comparison, String> {
+    let (x, y) = (complete(data, a, metric)?, complete(data, b, metric_b)?);
+    let paired =
+        paired(&x, &y).ok_or_else(|| format!("{what}: fewer than two seeds, so no interval"))?;
+    if paired.mean_a == 0.0 {
+        return Err(format!(
+            "{what}: the mean of {a} is 0, so a change in per cent of it is undefined"
+        ));
+    }
+    Ok(Comparison { what, paired })
 }
 
 /// B - A and its interval in per cent of |A's mean|, so that the direction
@@ -152,8 +179,9 @@ fn margin(bound: f64, boundary: f64, ci: [f64; 2]) -> f64 {
     }
 }
 
-/// Decides `test` on `data`; an error when the data cannot decide it (too
-/// few successful runs), which the report shows as `not reproduced`.
+/// Decides `test` on `data`; an error when the data cannot decide it (a
+/// failed run, a per cent of a zero mean), which the report shows as `not
+/// resolved`.
 pub fn decide(test: &TestSpec, data: &dyn Data) -> Result<Outcome, String> {
     match test {
         TestSpec::Paired {
@@ -170,7 +198,7 @@ pub fn decide(test: &TestSpec, data: &dyn Data) -> Result<Outcome, String> {
             } else {
                 format!("{mb} of {b} vs {metric} of {a}")
             };
-            let c = compare(what, &data.values(a, metric), &data.values(b, mb))?;
+            let c = compare(what, data, (a, metric), (b, mb))?;
             let (_, [lo, hi]) = relative(&c.paired);
             let m = *margin_pct;
             let (verdict, boundary, bound) = match expect {
@@ -203,7 +231,13 @@ pub fn decide(test: &TestSpec, data: &dyn Data) -> Result<Outcome, String> {
             metric,
             at_least,
         } => {
-            let (x, y) = both(&data.values(a, metric), &data.values(b, metric));
+            let c = compare(
+                format!("{metric} of {b} vs {a}"),
+                data,
+                (a, metric),
+                (b, metric),
+            )?;
+            let (x, y) = (complete(data, a, metric)?, complete(data, b, metric)?);
             let logs: Vec<f64> = x
                 .iter()
                 .zip(&y)
@@ -226,11 +260,6 @@ pub fn decide(test: &TestSpec, data: &dyn Data) -> Result<Outcome, String> {
             } else {
                 (Verdict::NotReproduced, at_least.ln(), mean - half)
             };
-            let c = compare(
-                format!("{metric} of {b} vs {a}"),
-                &data.values(a, metric),
-                &data.values(b, metric),
-            )?;
             Ok(Outcome {
                 verdict,
                 finding: format!(
@@ -249,12 +278,11 @@ pub fn decide(test: &TestSpec, data: &dyn Data) -> Result<Outcome, String> {
             let points = data.sweep(sweep);
             let means: Vec<(String, f64, f64)> = points
                 .iter()
-                .filter_map(|(unit, value)| {
-                    let v: Vec<f64> = data.values(unit, metric).into_iter().flatten().collect();
-                    (!v.is_empty())
-                        .then(|| (unit.clone(), *value, v.iter().sum::<f64>() / v.len() as f64))
+                .map(|(unit, value)| {
+                    let v = complete(data, unit, metric)?;
+                    Ok((unit.clone(), *value, v.iter().sum::<f64>() / v.len() as f64))
                 })
-                .collect();
+                .collect::<Result<_, String>>()?;
             let (best_unit, best, best_mean) = means
                 .iter()
                 .min_by(|x, y| x.2.total_cmp(&y.2))
@@ -276,8 +304,9 @@ pub fn decide(test: &TestSpec, data: &dyn Data) -> Result<Outcome, String> {
                 for (unit, _) in points.iter().filter(|(_, v)| v != at) {
                     let c = compare(
                         format!("{metric} of {unit} vs {claimed}"),
-                        &data.values(&claimed, metric),
-                        &data.values(unit, metric),
+                        data,
+                        (&claimed, metric),
+                        (unit, metric),
                     )?;
                     rivals.push((unit.clone(), c));
                 }
@@ -305,8 +334,9 @@ pub fn decide(test: &TestSpec, data: &dyn Data) -> Result<Outcome, String> {
             } else {
                 let c = compare(
                     format!("{metric} of {claimed} vs {best_unit}"),
-                    &data.values(&best_unit, metric),
-                    &data.values(&claimed, metric),
+                    data,
+                    (&best_unit, metric),
+                    (&claimed, metric),
                 )?;
                 let finding = format!(
                     "{metric} is lowest at {sweep} = {best} ({}), not {at}: there it is {} [{}, {}] higher (means: {list})",
@@ -331,13 +361,7 @@ pub fn decide(test: &TestSpec, data: &dyn Data) -> Result<Outcome, String> {
         } => {
             let statistics = metrics
                 .iter()
-                .map(|m| {
-                    compare(
-                        format!("{m} of {b} vs {a}"),
-                        &data.values(a, m),
-                        &data.values(b, m),
-                    )
-                })
+                .map(|m| compare(format!("{m} of {b} vs {a}"), data, (a, m), (b, m)))
                 .collect::<Result<Vec<_>, _>>()?;
             let (most, c) = metrics
                 .iter()
@@ -355,7 +379,7 @@ pub fn decide(test: &TestSpec, data: &dyn Data) -> Result<Outcome, String> {
                 .zip(&statistics)
                 .find(|(m, _)| *m == expected)
                 .map(|(_, c)| c.paired.diff_pct)
-                .unwrap_or(f64::NAN);
+                .ok_or_else(|| format!("expected {expected:?} is not in metrics"))?;
             let verdict = if most == expected {
                 Verdict::Reproduced
             } else {
@@ -500,6 +524,37 @@ mod tests {
         assert_eq!(Verdict::of_all(&[Reproduced, Reproduced]), Reproduced);
         assert_eq!(Verdict::of_all(&[Reproduced, Opposite]), NotReproduced);
         assert_eq!(Verdict::of_all(&[NotReproduced, Opposite]), Opposite);
-        assert_eq!(Verdict::of_all(&[]), NotReproduced);
+        assert_eq!(Verdict::of_all(&[]), NotResolved);
+        assert_eq!(Verdict::of_all(&[Reproduced, NotResolved]), NotResolved);
+        assert_eq!(Verdict::of_all(&[Opposite, NotResolved]), NotResolved);
+    }
+
+    /// A failed run, a NaN or a zero mean leaves a test undecided (the
+    /// report's "not resolved"), never decided on what is left.
+    #[test]
+    fn failed_runs_and_zero_means_decide_nothing() {
+        let mut data = table(&[("a", &[1.0, 2.0, 3.0]), ("b", &[2.0, 3.0, 4.0])]);
+        let higher = paired_test(Expect::Higher, 0.0);
+        assert_eq!(decide(&higher, &data).unwrap().verdict, Verdict::Reproduced);
+        let key = ("b".to_string(), "lte_pp_rad".to_string());
+        data.0.insert(key.clone(), vec![Some(2.0), None, Some(4.0)]);
+        let e = decide(&higher, &data).unwrap_err();
+        assert!(e.contains("b: 1 of its 3 runs failed"), "{e}");
+        data.0
+            .insert(key, vec![Some(2.0), Some(f64::NAN), Some(4.0)]);
+        let e = decide(&higher, &data).unwrap_err();
+        assert!(e.contains("is NaN"), "{e}");
+        // B - A in per cent of a zero mean: undefined, in every rule using it.
+        let zero = table(&[("a", &[0.0, 0.0, 0.0]), ("b", &[2.0, 3.0, 4.0])]);
+        let largest = TestSpec::LargestReduction {
+            a: "a".into(),
+            b: "b".into(),
+            metrics: vec!["lte_pp_rad".into()],
+            expected: "lte_pp_rad".into(),
+        };
+        for test in [&higher, &largest] {
+            let e = decide(test, &zero).unwrap_err();
+            assert!(e.contains("the mean of a is 0"), "{e}");
+        }
     }
 }

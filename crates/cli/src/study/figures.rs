@@ -33,7 +33,7 @@ pub struct Written {
 pub fn write_all(results: &Results, dir: &Path) -> Result<Vec<Written>, String> {
     let folder = dir.join("figures");
     std::fs::create_dir_all(&folder)
-        .map_err(|e| format!("cannot create {}: {e}", folder.display()))?;
+        .map_err(|e| crate::atomic::io_error("cannot create", &folder, &e))?;
     results
         .plan
         .study
@@ -307,7 +307,8 @@ fn sweep_panel(spec: &FigureSpec, results: &Results) -> Panel {
                 let x = if spec.log_x { value.log10() } else { *value };
                 Some((x, m * factor, half * factor))
             })
-            .filter(|p| p.0.is_finite())
+            // No NaN drawn: a point needs a mean and an interval (two runs).
+            .filter(|p| p.0.is_finite() && p.1.is_finite() && p.2.is_finite())
             .collect();
         curves.extend(mean_band(
             format!("{label}: mean and 95 % interval over the seeds"),

@@ -391,7 +391,9 @@ impl StudyFile {
         }
     }
 
-    fn check(&self) -> Result<(), String> {
+    /// Checks the study as a whole: its ids, ranges and cross-references,
+    /// and its gear sets (after `--quick` and `--seeds`, which move them).
+    pub fn check(&self) -> Result<(), String> {
         let name_ok = |id: &str| {
             !id.is_empty()
                 && id
@@ -424,6 +426,20 @@ impl StudyFile {
                 ));
             }
         }
+        // A seed is a scenario's error_seed, a TOML integer.
+        let last_seed = |first: u64, n: usize| {
+            first
+                .checked_add(n as u64 - 1)
+                .filter(|last| *last <= i64::MAX as u64)
+        };
+        if last_seed(self.seed0, self.seeds).is_none() {
+            return Err(format!(
+                "seed0 = {}: its {} gear sets run past the largest error_seed, {}",
+                self.seed0,
+                self.seeds,
+                i64::MAX
+            ));
+        }
         let mut ids = BTreeSet::new();
         for (table, id) in self
             .cases
@@ -445,6 +461,25 @@ impl StudyFile {
                 return Err(format!(
                     "[[sweep]] {}: values must be a non-empty list of finite numbers",
                     s.id
+                ));
+            }
+            if let Some(twice) = s
+                .values
+                .iter()
+                .enumerate()
+                .find(|(i, v)| s.values[..*i].contains(v))
+            {
+                return Err(format!(
+                    "[[sweep]] {}: the value {} is given twice",
+                    s.id, twice.1
+                ));
+            }
+            if s.values.len() > crate::batch::MAX_CASES {
+                return Err(format!(
+                    "[[sweep]] {}: {} values, more than the {} runs one study holds",
+                    s.id,
+                    s.values.len(),
+                    crate::batch::MAX_CASES
                 ));
             }
             if let Some(q) = &s.quick_values
@@ -618,6 +653,13 @@ impl StudyFile {
             if o.verify_seeds < 2 || o.quick_verify_seeds < 2 {
                 return Err(format!(
                     "{at}: verify_seeds and quick_verify_seeds: two gear sets at least, for an interval"
+                ));
+            }
+            if last_seed(o.verify_seed0, o.verify_seeds.max(o.quick_verify_seeds)).is_none() {
+                return Err(format!(
+                    "{at}: verify_seed0 = {}: its gear sets run past the largest error_seed, {}",
+                    o.verify_seed0,
+                    i64::MAX
                 ));
             }
             if o.verify_seed0 < self.seed0 + self.seeds as u64 {

@@ -24,6 +24,7 @@ use clap::Args;
 use crate::batch::manifest::{Case, Kind, Manifest, Own, Shard};
 use crate::batch::rows::Row;
 use crate::batch::{self, Execution};
+use crate::outdir::Owner;
 use crate::run::{Integrator, Write};
 use file::{FigureKind, StudyFile, TestSpec, sweep_unit};
 
@@ -70,6 +71,9 @@ pub struct StudyArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Stop after this many runs, as an interruption would (for tests).
+    #[arg(long, hide = true)]
+    stop_after: Option<usize>,
 }
 
 /// One unit: a scenario with edits, run over every seed.
@@ -290,6 +294,9 @@ pub fn run(args: &StudyArgs) -> Result<String, String> {
             ));
         }
         study.seeds = n;
+        study
+            .check()
+            .map_err(|e| format!("--seeds {n} with the study {}: {e}", args.study))?;
     }
     if args.verify_reference > 0 && args.shard.is_some() {
         return Err(
@@ -302,6 +309,15 @@ pub fn run(args: &StudyArgs) -> Result<String, String> {
         Integrator::Reference => "reference",
     };
     let plan = Plan::new(study.clone());
+    batch::check_count(
+        plan.units.len().checked_mul(plan.seeds.len()),
+        &format!(
+            "the study {} ({} units x {} gear sets)",
+            args.study,
+            plan.units.len(),
+            plan.seeds.len()
+        ),
+    )?;
     let manifest = Manifest {
         kind: Kind::Study,
         scenario: args.study.clone(),
@@ -316,14 +332,19 @@ pub fn run(args: &StudyArgs) -> Result<String, String> {
         study: Some(toml::to_string(&study).map_err(|e| format!("cannot store the study: {e}"))?),
         shard: args.shard.as_deref().map(Shard::parse).transpose()?,
     };
+    batch::check(&manifest).map_err(|e| format!("the study {}: {e}", args.study))?;
+    optimizations::check(&manifest, &plan)?;
     let execution = Execution {
         threads: args.threads,
         resume: args.resume,
         force: args.force,
         quiet: args.quiet,
-        stop_after: None,
+        stop_after: args.stop_after,
     };
-    let rows = batch::run(&manifest, out, execution)?;
+    // Held until the report is written: a second study on this --out is
+    // refused until then, not only while the runs run.
+    let lock = crate::outdir::take(out, Owner::Batch(Kind::Study), args.force)?;
+    let rows = batch::run(&manifest, &lock, execution)?;
     let mut report = finish(&manifest, &rows, out)?;
     if args.verify_reference > 0 {
         report.push('\n');
@@ -422,7 +443,7 @@ impl claims::Data for Under<'_> {
 pub fn finish(manifest: &Manifest, rows: &[Row], dir: &Path) -> Result<String, String> {
     let mut text = batch::summary_line(manifest, rows, dir, "runs");
     if manifest.shard.is_some() {
-        return Ok(text);
+        return batch::outcome(text, rows);
     }
     let plan = plan_of(manifest)?;
     let results = Results::new(&plan, rows);
@@ -440,7 +461,7 @@ pub fn finish(manifest: &Manifest, rows: &[Row], dir: &Path) -> Result<String, S
     let summary = report::write(manifest, &results, &figures, optimizations, dir)?;
     text.push('\n');
     text.push_str(&summary);
-    Ok(text)
+    batch::outcome(text, rows)
 }
 
 /// Where a path sits under the study's directory, for the report's links.

@@ -19,35 +19,56 @@ pub fn dir_of(dir: &Path, id: &str) -> std::path::PathBuf {
     dir.join("optimize").join(id)
 }
 
+/// The request of each optimization of the study, as its units run.
+fn requests(
+    integrator: &str,
+    tolerance_scale: f64,
+    plan: &Plan,
+) -> Vec<(OptimizationSpec, Request)> {
+    let mode = match integrator {
+        "reference" => Mode::Dynamic(IntegratorKind::Reference { tolerance_scale }),
+        _ => Mode::Dynamic(IntegratorKind::Fast),
+    };
+    plan.study
+        .optimizations
+        .iter()
+        .map(|spec| {
+            let request = Request {
+                scenario: spec.scenario.clone(),
+                sets: spec.set.clone(),
+                vary: spec.vary.clone(),
+                objective: spec.objective.clone(),
+                robust: Robust::Mean,
+                seeds: plan.seeds.clone(),
+                verify: spec.verify(),
+                budget: spec.budget,
+                constraints: vec![],
+                pareto: None,
+                mode,
+                t_end: Some(plan.study.t_end_s),
+                reference: true,
+            };
+            (spec.clone(), request)
+        })
+        .collect()
+}
+
+/// Checks every optimization of the study before its first run.
+pub fn check(manifest: &Manifest, plan: &Plan) -> Result<(), String> {
+    for (spec, request) in requests(&manifest.integrator, manifest.tolerance_scale, plan) {
+        optimize::prepare(&request).map_err(|e| format!("[[optimization]] {}: {e}", spec.id))?;
+    }
+    Ok(())
+}
+
 /// Each optimization's report, run or read back.
 pub fn run_all(
     manifest: &Manifest,
     plan: &Plan,
     dir: &Path,
 ) -> Result<Vec<(OptimizationSpec, Report)>, String> {
-    let mode = match manifest.integrator.as_str() {
-        "reference" => Mode::Dynamic(IntegratorKind::Reference {
-            tolerance_scale: manifest.tolerance_scale,
-        }),
-        _ => Mode::Dynamic(IntegratorKind::Fast),
-    };
     let mut out = Vec::new();
-    for spec in &plan.study.optimizations {
-        let request = Request {
-            scenario: spec.scenario.clone(),
-            sets: spec.set.clone(),
-            vary: spec.vary.clone(),
-            objective: spec.objective.clone(),
-            robust: Robust::Mean,
-            seeds: plan.seeds.clone(),
-            verify: spec.verify(),
-            budget: spec.budget,
-            constraints: vec![],
-            pareto: None,
-            mode,
-            t_end: Some(plan.study.t_end_s),
-            reference: true,
-        };
+    for (spec, request) in requests(&manifest.integrator, manifest.tolerance_scale, plan) {
         let at = dir_of(dir, &spec.id);
         let report = match optimize::finished(&request, &at) {
             Some(report) => report,
@@ -61,6 +82,7 @@ pub fn run_all(
                 );
                 let control = Control {
                     resume: at.join(optimize::SETUP).is_file(),
+                    force: false,
                     out: at.clone(),
                     quiet: true,
                     stop_after: None,
@@ -76,7 +98,7 @@ pub fn run_all(
                 })?
             }
         };
-        out.push((spec.clone(), report));
+        out.push((spec, report));
     }
     Ok(out)
 }

@@ -30,7 +30,7 @@ impl TestReport {
     fn verdict(&self) -> Verdict {
         self.outcome
             .as_ref()
-            .map_or(Verdict::NotReproduced, |o| o.verdict)
+            .map_or(Verdict::NotResolved, |o| o.verdict)
     }
 
     fn finding(&self) -> String {
@@ -42,7 +42,7 @@ impl TestReport {
 fn shown(outcome: &Result<Outcome, String>) -> String {
     match outcome {
         Ok(o) => format!("{} — {}", o.verdict.text(), o.finding),
-        Err(e) => format!("undecided — {e}"),
+        Err(e) => format!("not resolved — {e}"),
     }
 }
 
@@ -118,8 +118,13 @@ pub struct Stat {
     pub ci95_half: f64,
 }
 
+/// None when no run succeeded or a value is not a number (the report then
+/// shows no statistic rather than a NaN).
 fn stat(values: claims::Values) -> Option<Stat> {
     let v: Vec<f64> = values.into_iter().flatten().collect();
+    if v.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
     mean_ci(&v).map(|(mean, std, ci95_half)| Stat {
         n: v.len(),
         mean,
@@ -399,6 +404,7 @@ pub fn write(
         Verdict::Reproduced,
         Verdict::NotReproduced,
         Verdict::Opposite,
+        Verdict::NotResolved,
     ]
     .map(|v| {
         let n = report
@@ -687,7 +693,13 @@ pub fn verify_reference(
         resume: execution.resume && vdir.join(crate::batch::manifest::FILE).is_file(),
         ..execution
     };
-    let vrows = batch::run(&verify, &vdir, execution)?;
+    let lock = crate::outdir::take(
+        &vdir,
+        crate::outdir::Owner::Batch(verify.kind),
+        execution.force,
+    )?;
+    let vrows = batch::run(&verify, &lock, execution)?;
+    batch::failures(&vrows).map_err(|e| format!("--verify-reference: {e}"))?;
     let reference = Results::new(&plan, &vrows);
     let mut md = String::from(
         "# Verdicts closest to changing, with the reference integrator\n\n| claim | test | fast | reference |\n|---|---|---|---|\n",
