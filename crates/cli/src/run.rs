@@ -165,7 +165,7 @@ pub(crate) fn produce(
             };
             for t in output_times(p) {
                 let start = Instant::now();
-                let y = p.initial_state(p.omega_ref * t, p.omega_ref, 0.0);
+                let y = p.initial_state(t, p.omega_ref * t, p.omega_ref, 0.0);
                 let sample = sample_of(p, t, &y, &inputs);
                 computing += start.elapsed();
                 each(&sample)?;

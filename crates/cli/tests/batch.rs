@@ -345,7 +345,7 @@ fn monte_carlo_rows_are_the_directly_computed_kinematic_te() {
                 sample_of(
                     &p,
                     t,
-                    &p.initial_state(p.omega_ref * t, p.omega_ref, 0.0),
+                    &p.initial_state(t, p.omega_ref * t, p.omega_ref, 0.0),
                     &inputs,
                 )
             })

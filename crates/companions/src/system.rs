@@ -14,10 +14,12 @@
 use std::sync::Arc;
 
 use spurdyn_model::integrator::dopri5::Dopri5;
-use spurdyn_model::integrator::{Dynamics, IntegrationError, drive_part};
+use spurdyn_model::integrator::{Dynamics, IntegrationError};
 use spurdyn_model::layout::{Q, THETA0, rate};
+use spurdyn_model::mesh::Branch;
 use spurdyn_model::params::{Drive, Load};
 use spurdyn_model::simulation::sample_of;
+use spurdyn_model::system::integration::drive_part;
 use spurdyn_model::{DriveParams, Inputs, STATES, State};
 
 use crate::motor::{MotorInputs, MotorParams, MotorState};
@@ -27,10 +29,8 @@ use crate::wing::{MODES, WingParams, WingState};
 const MOTOR: usize = STATES;
 /// Wing deflections, then their rates.
 const WING: usize = MOTOR + 2;
-/// Time.
-const TIME: usize = WING + 2 * MODES;
-/// Number of states.
-pub const COUPLED_STATES: usize = TIME + 1;
+/// Number of states (time is the integrators' own, not a state).
+pub const COUPLED_STATES: usize = WING + 2 * MODES;
 
 /// A coupled state vector.
 pub type CoupledState = [f64; COUPLED_STATES];
@@ -111,6 +111,7 @@ impl Coupled {
     /// when the motor has no profile).
     fn inputs(
         &self,
+        t: f64,
         y: &CoupledState,
         (motor, wing): &(MotorState, WingState),
         command: f64,
@@ -119,7 +120,7 @@ impl Coupled {
             speed: y[rate(THETA0)],
             command,
         };
-        let torque = self.motor.output(y[TIME], motor, &motor_inputs).torque;
+        let torque = self.motor.output(t, motor, &motor_inputs).torque;
         let drive_inputs = Inputs {
             motor_torque: torque,
             load_torque: self.wing.reaction_torque(wing),
@@ -131,10 +132,9 @@ impl Coupled {
     /// The start at `t`: the drive at rest in static equilibrium under the
     /// wing's drag, the motor holding it, the wing undeflected.
     pub fn initial_state(&self, t: f64, command: f64) -> CoupledState {
-        let drive = self.drive.initial_state(0.0, 0.0, self.wing.drag_torque);
+        let drive = self.drive.initial_state(t, 0.0, 0.0, self.wing.drag_torque);
         let mut y = [0.0; COUPLED_STATES];
         y[..STATES].copy_from_slice(&drive);
-        y[TIME] = t;
         let motor_inputs = MotorInputs {
             speed: 0.0,
             command,
@@ -145,15 +145,15 @@ impl Coupled {
         y
     }
 
-    /// The outputs at `y`.
-    pub fn sample(&self, y: &CoupledState, command: f64) -> CoupledSample {
+    /// The outputs at `(t, y)`.
+    pub fn sample(&self, t: f64, y: &CoupledState, command: f64) -> CoupledSample {
         let parts = Self::parts(y);
-        let (drive_inputs, motor_inputs) = self.inputs(y, &parts, command);
+        let (drive_inputs, motor_inputs) = self.inputs(t, y, &parts, command);
         let (motor, wing) = parts;
-        let s = sample_of(&self.drive, y[TIME], drive_part(y), &drive_inputs);
-        let out = self.motor.output(y[TIME], &motor, &motor_inputs);
+        let s = sample_of(&self.drive, t, drive_part(y), &drive_inputs);
+        let out = self.motor.output(t, &motor, &motor_inputs);
         CoupledSample {
-            t: y[TIME],
+            t,
             motor_speed: s.omega0_rad_s,
             speed_reference: out.command,
             motor_torque: out.torque,
@@ -177,17 +177,17 @@ impl Dynamics<COUPLED_STATES> for Coupled {
         &self.drive
     }
 
-    fn derivative(&self, y: &CoupledState, command: &f64, dy: &mut CoupledState) {
+    fn derivative(&self, t: f64, y: &CoupledState, command: &f64, dy: &mut CoupledState) {
         let parts = Self::parts(y);
-        let (drive_inputs, motor_inputs) = self.inputs(y, &parts, *command);
+        let (drive_inputs, motor_inputs) = self.inputs(t, y, &parts, *command);
         let mut drive_rate: State = [0.0; STATES];
         self.drive
-            .derivative(drive_part(y), &drive_inputs, &mut drive_rate);
+            .derivative(t, drive_part(y), &drive_inputs, &mut drive_rate);
         dy[..STATES].copy_from_slice(&drive_rate);
         let i = self.drive.ratios[2];
         let hub_acceleration = drive_rate[rate(THETA0)] / i + drive_rate[rate(Q[4])];
         let (motor, wing) = parts;
-        let motor_rate = self.motor.derivative(y[TIME], &motor, &motor_inputs);
+        let motor_rate = self.motor.derivative(t, &motor, &motor_inputs);
         dy[MOTOR] = motor_rate.integral;
         dy[MOTOR + 1] = motor_rate.current;
         let wing_acceleration = self.wing.deflection_acceleration(&wing, hub_acceleration);
@@ -195,7 +195,6 @@ impl Dynamics<COUPLED_STATES> for Coupled {
             dy[WING + n] = wing.rate[n];
             dy[WING + MODES + n] = wing_acceleration[n];
         }
-        dy[TIME] = 1.0;
     }
 
     fn absolute_tolerances(&self) -> CoupledState {
@@ -204,8 +203,7 @@ impl Dynamics<COUPLED_STATES> for Coupled {
         atol[MOTOR] = 4e-10; // speed integral, rad
         atol[MOTOR + 1] = 1e-10; // current, A
         atol[WING..WING + MODES].fill(4e-12); // deflections, rad
-        atol[WING + MODES..TIME].fill(4e-10); // deflection rates, rad/s
-        atol[TIME] = 1e-12; // s
+        atol[WING + MODES..].fill(4e-10); // deflection rates, rad/s
         atol
     }
 }
@@ -214,7 +212,7 @@ impl Dynamics<COUPLED_STATES> for Coupled {
 #[derive(Debug, Clone)]
 pub struct Monolithic {
     system: Coupled,
-    integrator: Dopri5<COUPLED_STATES, f64>,
+    integrator: Dopri5<COUPLED_STATES, f64, [Branch; 2]>,
 }
 
 impl Monolithic {
@@ -233,12 +231,8 @@ impl Monolithic {
 
     /// The outputs now, `command` being the held speed command.
     pub fn sample(&self, command: f64) -> CoupledSample {
-        CoupledSample {
-            // The integrator's time, which lands on requested times exactly
-            // (the time state carries round-off).
-            t: self.integrator.t,
-            ..self.system.sample(&self.integrator.y, command)
-        }
+        self.system
+            .sample(self.integrator.t, &self.integrator.y, command)
     }
 }
 

@@ -43,6 +43,7 @@ use serde::Serialize;
 use spurdyn_model::integrator::Stats;
 use spurdyn_model::integrator::rosenbrock::Steps;
 use spurdyn_model::metrics::{Metrics, metrics};
+use spurdyn_model::system::integration::DRIVE_STEPS;
 use spurdyn_model::{DriveParams, IntegratorKind, Simulation};
 use spurdyn_scenario::{Edit, Scenario};
 use statrs::statistics::Statistics;
@@ -193,7 +194,7 @@ fn parse_options(args: impl IntoIterator<Item = String>) -> Result<Option<Option
         t_end: None,
         cases: CASES.iter().collect(),
         pointwise_seeds: 4,
-        fast_steps: Steps::DRIVE,
+        fast_steps: DRIVE_STEPS,
         out: PathBuf::from("target/accuracy"),
     };
     let mut args = args.into_iter().peekable();

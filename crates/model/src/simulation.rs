@@ -5,11 +5,11 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use crate::integrator::dopri5::Dopri5;
-use crate::integrator::rosenbrock::{Ros2, Steps};
+use crate::integrator::rosenbrock::Steps;
 use crate::integrator::{IntegrationError, Stats};
 use crate::layout::{Q, THETA0, rate};
 use crate::params::DriveParams;
+use crate::system::integration::{DRIVE_STEPS, DriveDopri5 as Dopri5, DriveRos2 as Ros2};
 use crate::system::{Inputs, Observation, STATES, State};
 
 /// Which integrator advances the simulation.
@@ -174,7 +174,7 @@ impl Simulation {
         t: f64,
         inputs: Inputs,
     ) -> Self {
-        let y = params.initial_state(0.0, inputs.omega_ref, inputs.load_torque);
+        let y = params.initial_state(0.0, 0.0, inputs.omega_ref, inputs.load_torque);
         Self::from_state(params, t, y, inputs, integrator)
     }
 
@@ -190,7 +190,7 @@ impl Simulation {
             IntegratorKind::Reference { tolerance_scale } => Integrator::Reference(Box::new(
                 Dopri5::new(params.as_ref(), t, y, inputs, tolerance_scale),
             )),
-            IntegratorKind::Fast => return Self::fast_from(params, t, y, inputs, Steps::DRIVE),
+            IntegratorKind::Fast => return Self::fast_from(params, t, y, inputs, DRIVE_STEPS),
         };
         Self {
             params,
@@ -209,12 +209,12 @@ impl Simulation {
     }
 
     /// A run of `params` like [`Simulation::new`] by the fast integrator
-    /// stepping by `steps` instead of [`Steps::DRIVE`]: for studies of its
+    /// stepping by `steps` instead of [`DRIVE_STEPS`]: for studies of its
     /// step policy against the reference (`cargo xtask accuracy
     /// --fast-steps`).
     pub fn fast_with_steps(params: Arc<DriveParams>, steps: Steps) -> Self {
         let inputs = Inputs::nominal(&params);
-        let y = params.initial_state(0.0, inputs.omega_ref, inputs.load_torque);
+        let y = params.initial_state(0.0, 0.0, inputs.omega_ref, inputs.load_torque);
         Self::fast_from(params, 0.0, y, inputs, steps)
     }
 
@@ -233,7 +233,7 @@ impl Simulation {
             Integrator::Reference(i) => i.check(params.as_ref()),
             // Every saved fast run steps by the drive's policy (only the
             // accuracy benchmark's runs, never saved, step by another).
-            Integrator::Fast(i) if i.steps() != Steps::DRIVE => Err(format!(
+            Integrator::Fast(i) if i.steps() != DRIVE_STEPS => Err(format!(
                 "its step policy {:?} is not the drive's",
                 i.steps()
             )),
@@ -301,7 +301,7 @@ impl Simulation {
 /// equilibria, which are states with every body at the nominal speed).
 pub fn sample_of(p: &DriveParams, t: f64, y: &State, inputs: &Inputs) -> Sample {
     let mut dy = [0.0; STATES];
-    let o: Observation = p.derivative(y, inputs, &mut dy);
+    let o: Observation = p.derivative(t, y, inputs, &mut dy);
     let positions = p.positions(y);
     let [(k1, e1), (k2, e2)] = [0, 1].map(|m| p.meshes[m].drive_values(positions[m].drive));
     let branches = p.branches(y);

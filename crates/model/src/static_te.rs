@@ -284,10 +284,11 @@ impl DriveParams {
         }
     }
 
-    /// The state of quasi-static equilibrium at `theta0` under the load law,
-    /// every body turning at the speed `omega` of the input: the start of a run.
-    pub fn initial_state(&self, theta0: f64, omega: f64, external_load: f64) -> State {
-        let p = self.static_equilibrium(theta0, self.load.torque(theta0, external_load));
+    /// The state of quasi-static equilibrium at time `t` and angle `theta0`
+    /// under the load law, every body turning at the speed `omega` of the
+    /// input: the start of a run, or a static TE sample.
+    pub fn initial_state(&self, t: f64, theta0: f64, omega: f64, external_load: f64) -> State {
+        let p = self.static_equilibrium(theta0, self.load.torque(theta0, t, external_load));
         let mut y = [0.0; STATES];
         y[THETA0] = theta0;
         for (&i, &q) in Q.iter().zip(&p.q) {

@@ -281,7 +281,7 @@ fn the_bearings_across_the_line_of_action_are_loaded_only_through_back_contact()
         sim.advance_to(k as f64 * 1e-4).unwrap();
         let y = *sim.state_vector();
         let mut dy = [0.0; spurdyn_model::STATES];
-        let seen = p.derivative(&y, &inputs, &mut dy);
+        let seen = p.derivative(0.0, &y, &inputs, &mut dy);
         let branches = p.branches(&y);
         for g in 0..4 {
             let (x, v) = (6 + g, 20 + g);

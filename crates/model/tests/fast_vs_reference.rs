@@ -63,7 +63,7 @@ fn jacobian_matches_finite_differences_inside_a_branch_on_either_flank() {
             "load.torque={{kind=\"sine\",mean_nm={mean},amplitude_nm=0.02,frequency_cycles_per_rad=0.3}}"
         );
         let p = params("paper-baseline", &[IDEAL, &[load.as_str()]]);
-        let mut y = p.initial_state(0.7, p.omega_ref, 0.0);
+        let mut y = p.initial_state(0.0, 0.7, p.omega_ref, 0.0);
         for (i, v) in y.iter_mut().enumerate().skip(15).take(13) {
             *v += 1e-6 * (i as f64).sin();
         }
@@ -102,8 +102,8 @@ fn jacobian_matches_finite_differences_inside_a_branch_on_either_flank() {
             up[c] += h;
             down[c] -= h;
             let (mut fu, mut fd) = ([0.0; STATES], [0.0; STATES]);
-            p.derivative(&up, &inputs, &mut fu);
-            p.derivative(&down, &inputs, &mut fd);
+            p.derivative(0.0, &up, &inputs, &mut fu);
+            p.derivative(0.0, &down, &inputs, &mut fd);
             for r in 0..STATES {
                 let fd_value = (fu[r] - fd[r]) / (2.0 * h);
                 let analytic = jac[r * STATES + c];
@@ -128,7 +128,7 @@ fn positions_depend_only_on_rates_in_every_drive_mode() {
     let positions: Vec<usize> = (0..14).chain([28]).collect();
     for drive in drives {
         let p = params("paper-baseline", &[&[drive]]);
-        let y = p.initial_state(0.3, p.omega_ref, 0.0);
+        let y = p.initial_state(0.0, 0.3, p.omega_ref, 0.0);
         let inputs = Inputs {
             motor_torque: 0.001,
             load_torque: 0.0,

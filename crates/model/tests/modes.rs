@@ -113,7 +113,7 @@ fn free_vibration_spectrum_peaks_at_the_natural_frequencies() {
         ],
     );
     let modes = p.modes().unwrap();
-    let mut y = p.initial_state(0.0, 0.0, 0.0);
+    let mut y = p.initial_state(0.0, 0.0, 0.0, 0.0);
     y[1] += 2e-7; // theta1 - theta0: a twisted input shaft
     let mut sim = released(&p, y, 0.0005, 1e-2);
     // Sampled well above the highest mode (91 kHz) so nothing aliases.

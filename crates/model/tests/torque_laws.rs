@@ -121,7 +121,10 @@ fn input_and_load_sines_twist_the_drive_by_the_torque_they_transmit() {
 /// Static LTE along the input angle.
 fn static_lte(p: &DriveParams, angles: impl Iterator<Item = f64>) -> Vec<f64> {
     angles
-        .map(|theta| p.static_equilibrium(theta, p.load.torque(theta, 0.0)).q[4])
+        .map(|theta| {
+            p.static_equilibrium(theta, p.load.torque(theta, 0.0, 0.0))
+                .q[4]
+        })
         .collect()
 }
 
@@ -166,6 +169,68 @@ fn a_phase_locked_to_an_index_harmonic_follows_the_gear_set() {
             );
         } else {
             assert!(relative > 0.05, "unlocked: only {relative:e} apart");
+        }
+    }
+}
+
+/// A load law given in time and the same law given in the input angle agree
+/// when the input turns at a constant speed (prescribed motion at 1 rev/s:
+/// theta0 = 2 pi t, so f cycles per radian are 2 pi f cycles per second):
+/// the load torque to round-off at every sample (the integrated input
+/// angle's, 5e-10 of the amplitude), and the LTE to within each
+/// integrator's own error (its distance from the reference at a hundredth of
+/// the tolerance), which is what the two laws may differ by: the angle law
+/// has a slope in the Jacobian that the time law has not, and ROS2's W holds
+/// it. The rattling drive is chaotic, so its runs are compared before
+/// round-off grows (0.3 s); the drive without errors and backlash over 3 s.
+#[test]
+fn a_load_law_in_time_equals_the_same_law_in_angle_at_constant_speed() {
+    let prescribed = "drive={kind=\"prescribed_motion\",speed_rev_s=1.0}";
+    let in_angle = "load.torque={kind=\"sine\",mean_nm=0.05,amplitude_nm=0.2,frequency_cycles_per_rad=0.3,phase_deg=30}";
+    let hz = 0.3 * TAU;
+    let in_time = format!(
+        "load.torque={{kind=\"sine_in_time\",mean_nm=0.05,amplitude_nm=0.2,frequency_hz={hz},phase_deg=30}}"
+    );
+    let reference = |scale: f64| IntegratorKind::Reference {
+        tolerance_scale: scale,
+    };
+    for (sets, t_end) in [(&[IDEAL, NO_BACKLASH][..], 3.0_f64), (&[][..], 0.3)] {
+        let series = |law: &str, kind: IntegratorKind| -> Vec<Sample> {
+            let mut all: Vec<&[&str]> = sets.to_vec();
+            let own = [prescribed, law];
+            all.push(&own);
+            let mut sim = Simulation::new(params("paper-baseline", &all), kind);
+            (1..=(t_end * 1e3).round() as usize)
+                .map(|k| {
+                    sim.advance_to(k as f64 * 1e-3).unwrap();
+                    sim.sample()
+                })
+                .collect()
+        };
+        let largest = |a: &[Sample], b: &[Sample]| {
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| (x.lte_rad - y.lte_rad).abs())
+                .fold(0.0, f64::max)
+        };
+        let truth = series(in_angle, reference(0.01));
+        for kind in [IntegratorKind::Fast, reference(1.0)] {
+            let (angle, time) = (series(in_angle, kind), series(&in_time, kind));
+            for (x, y) in angle.iter().zip(&time) {
+                assert!(
+                    // theta0 is integrated: its round-off over 30 000 steps.
+                    (x.m5_nm - y.m5_nm).abs() < 1e-10,
+                    "{kind:?} M5 at {} s: {} vs {}",
+                    x.t_s,
+                    x.m5_nm,
+                    y.m5_nm
+                );
+            }
+            let (apart, error) = (largest(&angle, &time), largest(&angle, &truth));
+            assert!(
+                apart <= error,
+                "{kind:?} over {t_end} s: the laws part by {apart:e} rad, the integrator's error is {error:e} rad"
+            );
         }
     }
 }

@@ -455,6 +455,19 @@ pub enum LoadTorqueSpec {
         #[serde(default)]
         phase_reference: PhaseReference,
     },
+    /// M5 = F_d + A sin(2 pi f t + phi), a law in time (a slew's or a
+    /// structure's disturbance), not in the drive's angle.
+    SineInTime {
+        /// F_d (N m).
+        mean_nm: f64,
+        /// A (N m).
+        amplitude_nm: f64,
+        /// f (Hz).
+        frequency_hz: f64,
+        /// phi (deg) at t = 0.
+        #[serde(default)]
+        phase_deg: f64,
+    },
     /// Supplied by a co-simulation host.
     External {},
 }

@@ -455,9 +455,9 @@ impl Scenario {
         self.mesh.hertz_torque_nm.unwrap_or_else(|| {
             match self.load.torque {
                 LoadTorqueSpec::Constant { torque_nm } => torque_nm,
-                LoadTorqueSpec::Linear { mean_nm } | LoadTorqueSpec::Sine { mean_nm, .. } => {
-                    mean_nm
-                }
+                LoadTorqueSpec::Linear { mean_nm }
+                | LoadTorqueSpec::Sine { mean_nm, .. }
+                | LoadTorqueSpec::SineInTime { mean_nm, .. } => mean_nm,
                 LoadTorqueSpec::External {} => 0.0,
             }
             .abs()

@@ -128,12 +128,27 @@ pub enum Load {
         #[serde(rename = "phase_rad")]
         phase: f64,
     },
+    /// M5 = F_d + A sin(2 pi f t + phi), in time.
+    SineInTime {
+        /// F_d (N m).
+        #[serde(rename = "mean_nm")]
+        mean: f64,
+        /// A (N m).
+        #[serde(rename = "amplitude_nm")]
+        amplitude: f64,
+        /// f (Hz).
+        #[serde(rename = "frequency_hz")]
+        frequency: f64,
+        /// phi (rad).
+        #[serde(rename = "phase_rad")]
+        phase: f64,
+    },
     /// M5 is an input.
     External,
 }
 
 impl Load {
-    /// dM5 / d theta0 (N m/rad).
+    /// dM5 / d theta0 (N m/rad); a law in time has none.
     #[inline]
     pub fn slope(&self, theta0: f64) -> f64 {
         match *self {
@@ -144,7 +159,7 @@ impl Load {
                 phase,
                 ..
             } => amplitude * TAU * frequency * (TAU * frequency * theta0 + phase).cos(),
-            Load::Constant { .. } | Load::External => 0.0,
+            Load::Constant { .. } | Load::SineInTime { .. } | Load::External => 0.0,
         }
     }
 
@@ -156,6 +171,9 @@ impl Load {
             Load::Linear { mean, .. } => 2.0 * mean.abs(),
             Load::Sine {
                 mean, amplitude, ..
+            }
+            | Load::SineInTime {
+                mean, amplitude, ..
             } => mean.abs() + amplitude.abs(),
             Load::External => 0.0,
         }
@@ -165,14 +183,17 @@ impl Load {
     pub fn mean(&self) -> f64 {
         match *self {
             Load::Constant { torque } => torque,
-            Load::Linear { mean, .. } | Load::Sine { mean, .. } => mean,
+            Load::Linear { mean, .. } | Load::Sine { mean, .. } | Load::SineInTime { mean, .. } => {
+                mean
+            }
             Load::External => 0.0,
         }
     }
 
-    /// M5 at input angle `theta0`, with `external` the input value.
+    /// M5 at input angle `theta0` and time `t` (s), with `external` the
+    /// input value.
     #[inline]
-    pub fn torque(&self, theta0: f64, external: f64) -> f64 {
+    pub fn torque(&self, theta0: f64, t: f64, external: f64) -> f64 {
         match *self {
             Load::Constant { torque } => torque,
             Load::Linear { mean, theta_end } => 2.0 * mean * theta0 / theta_end,
@@ -182,6 +203,12 @@ impl Load {
                 frequency,
                 phase,
             } => mean + amplitude * (TAU * frequency * theta0 + phase).sin(),
+            Load::SineInTime {
+                mean,
+                amplitude,
+                frequency,
+                phase,
+            } => mean + amplitude * (TAU * frequency * t + phase).sin(),
             Load::External => external,
         }
     }
@@ -388,6 +415,17 @@ impl Scenario {
                     phase_reference,
                     "load.torque.phase_reference",
                 )?,
+            },
+            LoadTorqueSpec::SineInTime {
+                mean_nm,
+                amplitude_nm,
+                frequency_hz,
+                phase_deg,
+            } => Load::SineInTime {
+                mean: mean_nm,
+                amplitude: amplitude_nm,
+                frequency: frequency_hz,
+                phase: phase_deg.to_radians(),
             },
             LoadTorqueSpec::External {} => Load::External,
         };

@@ -688,16 +688,16 @@ pub const KEYS: &[Key] = &[
     Key::plain(
         "load.torque.kind",
         "choice",
-        "constant (M5 = F_d) | linear (M5 = 2 F_d theta0 / theta0_end: rises linearly, mean F_d over the run) | sine (M5 = F_d + A sin(2 pi f theta0 + phi)) | external (supplied by a co-simulation host)",
+        "constant (M5 = F_d) | linear (M5 = 2 F_d theta0 / theta0_end: rises linearly, mean F_d over the run) | sine (M5 = F_d + A sin(2 pi f theta0 + phi)) | sine_in_time (M5 = F_d + A sin(2 pi f t + phi), in time) | external (supplied by a co-simulation host)",
     ),
     Key::value("load.torque.torque_nm", "the torque F_d")
         .of(&["constant"])
         .within(Range::Finite),
     Key::value("load.torque.mean_nm", "the mean torque F_d")
-        .of(&["linear", "sine"])
+        .of(&["linear", "sine", "sine_in_time"])
         .within(Range::Finite),
     Key::value("load.torque.amplitude_nm", "the amplitude A")
-        .of(SINE)
+        .of(&["sine", "sine_in_time"])
         .within(Range::Finite),
     Key::value(
         "load.torque.frequency_cycles_per_rad",
@@ -705,8 +705,11 @@ pub const KEYS: &[Key] = &[
     )
     .of(SINE)
     .within(NON_NEGATIVE),
+    Key::value("load.torque.frequency_hz", "f, cycles per second")
+        .of(&["sine_in_time"])
+        .within(NON_NEGATIVE),
     Key::value("load.torque.phase_deg", "the phase phi")
-        .of(SINE)
+        .of(&["sine", "sine_in_time"])
         .optional("0")
         .within(Range::Finite),
     Key::plain("load.torque.phase_reference", "choice", PHASE_REFERENCE)

@@ -14,8 +14,6 @@ use serde::{Deserialize, Serialize};
 use serde_with::serde_as;
 
 use super::{Dynamics, IntegrationError, Stats, Switching, Track};
-use crate::mesh::Branch;
-use crate::system::{Inputs, STATES};
 
 const A21: f64 = 1.0 / 5.0;
 const A31: f64 = 3.0 / 40.0;
@@ -73,7 +71,7 @@ struct Step<const N: usize> {
     serialize = "I: Serialize, B: Serialize",
     deserialize = "I: Deserialize<'de>, B: serde::de::DeserializeOwned"
 ))]
-pub struct Dopri5<const N: usize = STATES, I = Inputs, B = [Branch; 2]> {
+pub struct Dopri5<const N: usize, I, B> {
     /// Current time (s).
     pub t: f64,
     /// Current state.
@@ -129,7 +127,7 @@ impl<const N: usize, I: Copy + PartialEq, B: Copy + PartialEq> Dopri5<N, I, B> {
             );
         }
         let mut fresh = [0.0; N];
-        system.derivative(&self.y, &self.inputs, &mut fresh);
+        system.derivative(self.t, &self.y, &self.inputs, &mut fresh);
         super::same_derivative(&self.k1, &fresh)
     }
 
@@ -140,7 +138,7 @@ impl<const N: usize, I: Copy + PartialEq, B: Copy + PartialEq> Dopri5<N, I, B> {
         S::Switching: Switching<N, Branch = B>,
     {
         let mut k1 = [0.0; N];
-        system.derivative(&y, &inputs, &mut k1);
+        system.derivative(t, &y, &inputs, &mut k1);
         Self {
             t,
             y,
@@ -176,8 +174,8 @@ impl<const N: usize, I: Copy + PartialEq, B: Copy + PartialEq> Dopri5<N, I, B> {
         let mut k = [[0.0; N]; 7];
         k[0] = self.k1;
         let mut stage = [0.0; N];
-        // Stage rows of the tableau (the nodes c2..c6 = 1/5, 3/10, 4/5, 8/9, 1
-        // enter only through time, and the drive is autonomous within a step).
+        // Stage rows of the tableau and their nodes.
+        let nodes = [1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0];
         let rows: [&[f64]; 5] = [
             &[A21],
             &[A31, A32],
@@ -194,7 +192,7 @@ impl<const N: usize, I: Copy + PartialEq, B: Copy + PartialEq> Dopri5<N, I, B> {
                 }
                 stage[i] = y[i] + h * acc;
             }
-            system.derivative(&stage, &self.inputs, &mut slope);
+            system.derivative(self.t + nodes[s] * h, &stage, &self.inputs, &mut slope);
             k[s + 1] = slope;
         }
         let mut y_new = [0.0; N];
@@ -206,7 +204,7 @@ impl<const N: usize, I: Copy + PartialEq, B: Copy + PartialEq> Dopri5<N, I, B> {
                     + A75 * k[4][i]
                     + A76 * k[5][i]);
         }
-        system.derivative(&y_new, &self.inputs, &mut slope);
+        system.derivative(self.t + h, &y_new, &self.inputs, &mut slope);
         k[6] = slope;
         self.track.stats.rhs_evaluations += 6;
         let mut err = [0.0; N];
@@ -267,7 +265,7 @@ impl<const N: usize, I: Copy + PartialEq, B: Copy + PartialEq> Dopri5<N, I, B> {
         let switching = system.switching();
         if inputs != self.inputs {
             self.inputs = inputs;
-            system.derivative(&self.y, &self.inputs, &mut self.k1);
+            system.derivative(self.t, &self.y, &self.inputs, &mut self.k1);
             self.track.stats.rhs_evaluations += 1;
         }
         let mut budget = super::Budget::new(self.t, t_target);

@@ -10,9 +10,9 @@
 //! contact state, the counters) and land exactly on every requested time, so a
 //! run split at such a time continues bit for bit.
 //!
-//! The drive implements all of it here ([`DriveParams`]; its Jacobian in
-//! `system.rs`); the tests in `integrator/tests.rs` run each integrator on toy
-//! problems with known answers.
+//! The drive implements these traits beside its equations
+//! (`crate::system::integration`); the tests in `integrator/tests.rs` run
+//! each integrator on toy problems with known answers.
 
 pub mod dopri5;
 // Public for the LU benchmark (`benches/lu.rs`) and the tests, not as an API.
@@ -25,10 +25,6 @@ use std::fmt::Debug;
 
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
-
-use crate::mesh::Branch;
-use crate::params::DriveParams;
-use crate::system::{Inputs, STATES, State};
 
 /// The discontinuities of a system's right-hand side.
 ///
@@ -73,74 +69,14 @@ pub trait Dynamics<const N: usize> {
     /// The discontinuities of [`Dynamics::derivative`].
     fn switching(&self) -> &Self::Switching;
 
-    /// The derivative `dy` of `y` under `inputs`.
-    fn derivative(&self, y: &[f64; N], inputs: &Self::Inputs, dy: &mut [f64; N]);
+    /// The derivative `dy` of `y` at time `t` under `inputs`. Time enters
+    /// through laws given in it (a load torque record, a slew profile); the
+    /// integrators evaluate every stage at its own time, so such a law is
+    /// followed to the method's order.
+    fn derivative(&self, t: f64, y: &[f64; N], inputs: &Self::Inputs, dy: &mut [f64; N]);
 
     /// Absolute tolerance of each state at tolerance scale 1.
     fn absolute_tolerances(&self) -> [f64; N];
-}
-
-/// The drive's part of a longer state vector.
-#[inline]
-pub fn drive_part<const N: usize>(y: &[f64; N]) -> &State {
-    y[..STATES]
-        .try_into()
-        .expect("a coupled state starts with the drive's states")
-}
-
-/// The drive switches where a mesh's force law does, in a state that starts
-/// with the drive's (the drive alone, or coupled to further models).
-impl<const N: usize> Switching<N> for DriveParams {
-    type Branch = [Branch; 2];
-
-    #[inline]
-    fn branch(&self, y: &[f64; N]) -> [Branch; 2] {
-        self.branches(drive_part(y))
-    }
-
-    #[inline]
-    fn stays_on(&self, y: &[f64; N], from: &[Branch; 2], to: &[Branch; 2]) -> bool {
-        (0..2).all(|m| to[m] == from[m] || self.branch_of(m, drive_part(y)) == from[m])
-    }
-
-    fn contacts(&self, branch: &[Branch; 2]) -> [i8; 2] {
-        branch.map(|b| b.contact())
-    }
-
-    fn impact(&self, from: &[Branch; 2], to: &[Branch; 2]) -> bool {
-        from.iter().zip(to).any(|(a, b)| a.contacts != b.contacts)
-    }
-}
-
-impl Dynamics<STATES> for DriveParams {
-    type Inputs = Inputs;
-    type Switching = DriveParams;
-
-    fn switching(&self) -> &DriveParams {
-        self
-    }
-
-    #[inline]
-    fn derivative(&self, y: &State, inputs: &Inputs, dy: &mut State) {
-        DriveParams::derivative(self, y, inputs, dy);
-    }
-
-    fn absolute_tolerances(&self) -> State {
-        use crate::layout::{ACROSS, ALONG, Q, SERVO, THETA0, rate};
-        let mut atol = [0.0; STATES];
-        atol[THETA0] = 4e-9; // rad
-        atol[rate(THETA0)] = 4e-8; // rad/s
-        for q in Q {
-            atol[q] = 4e-11; // rad
-            atol[rate(q)] = 4e-8; // rad/s
-        }
-        for x in ACROSS.into_iter().chain(ALONG) {
-            atol[x] = 4e-14; // m
-            atol[rate(x)] = 4e-10; // m/s
-        }
-        atol[SERVO] = 4e-10; // rad
-        atol
-    }
 }
 
 /// Width in time of the bracket a branch change is located to (s).
@@ -235,7 +171,7 @@ pub struct Stats {
 pub enum IntegrationError {
     /// The step size collapsed (chattering contact, or a stiffness the method cannot follow).
     #[error(
-        "step size {h:e} s too small at t = {t} s (a chattering contact? try a larger mesh.entry_smoothing)"
+        "step size {h:e} s too small at t = {t} s (a chattering contact, or a stiffness the method cannot follow)"
     )]
     StepTooSmall {
         /// Time (s).
@@ -245,7 +181,7 @@ pub enum IntegrationError {
     },
     /// More steps than the work budget allows for the span asked for.
     #[error(
-        "work budget exhausted at t = {t} s: {steps} steps for this span (at most {per_second:e} per simulated second); a contact chattering without end, or inputs far outside the drive's range?"
+        "work budget exhausted at t = {t} s: {steps} steps for this span (at most {per_second:e} per simulated second); a contact chattering without end, or inputs far outside the system's range?"
     )]
     Budget {
         /// Time reached (s).
@@ -368,6 +304,6 @@ pub(crate) fn same_derivative<const N: usize>(
     {
         Ok(())
     } else {
-        Err("the stored derivative is not the system's at the stored state (another drive, or an altered state)".into())
+        Err("the stored derivative is not the system's at the stored state (another system, or an altered state)".into())
     }
 }

@@ -11,7 +11,11 @@
 //! W-method, stays second order when the Jacobian is reused for a few steps.
 //!
 //! With `W = I - gamma h J`, `gamma = 1 + 1/sqrt(2)`:
-//! `W k1 = f(y)`, `W k2 = f(y + h k1) - 2 k1`, `y+ = y + h (3/2 k1 + 1/2 k2)`;
+//! `W k1 = f(t, y)`, `W k2 = f(t + h, y + h k1) - 2 k1`, `y+ = y + h (3/2 k1 + 1/2 k2)`.
+//! Time enters only through the stages' times: ROS2 applied to the system
+//! made autonomous (time a state with rate 1) gives these stages with the
+//! Jacobian's time column `df/dt` in W, and a W-method keeps order two for
+//! any W, so leaving that column out costs no order;
 //! Steps follow a fixed policy ([`Steps`]): coarse (so the factorisation is
 //! reused), fine for a ring-down time after any impact ([`Switching::impact`]),
 //! ending just past every branch change (located on a cubic Hermite
@@ -28,10 +32,6 @@ use serde_with::serde_as;
 
 use super::lu::{factor_leading, leading_block, solve_leading, to_columns};
 use super::{Dynamics, IntegrationError, Stats, Switching, Track};
-use crate::layout::{ACROSS, ALONG, Q, SERVO, STATES, THETA0, rate};
-use crate::mesh::Branch;
-use crate::params::DriveParams;
-use crate::system::{Inputs, Matrix};
 
 /// A system whose Jacobian is known and whose states split into positions,
 /// whose derivatives are linear in the rates alone (`dx/dt = S v`), and rates:
@@ -44,42 +44,9 @@ pub trait SecondOrder<const N: usize, const P: usize, const V: usize>: Dynamics<
     /// The rates (every other state).
     const RATES: [usize; V];
 
-    /// The Jacobian of [`Dynamics::derivative`] at `y` on its current branch,
-    /// row-major into `jac` (`N * N` entries).
-    fn jacobian(&self, y: &[f64; N], inputs: &Self::Inputs, jac: &mut [f64]);
-}
-
-/// The drive: positions are the angles, the bearing translations and the
-/// servo integral (its derivative is a rate). The translations across the
-/// drive lines of action are coupled too: back-flank contact loads them along
-/// the back line of action.
-impl SecondOrder<STATES, 15, 14> for DriveParams {
-    const POSITIONS: [usize; 15] = [
-        THETA0, Q[0], Q[1], Q[2], Q[3], Q[4], ACROSS[0], ACROSS[1], ACROSS[2], ACROSS[3], ALONG[0],
-        ALONG[1], ALONG[2], ALONG[3], SERVO,
-    ];
-    const RATES: [usize; 14] = [
-        rate(THETA0),
-        rate(Q[0]),
-        rate(Q[1]),
-        rate(Q[2]),
-        rate(Q[3]),
-        rate(Q[4]),
-        rate(ACROSS[0]),
-        rate(ACROSS[1]),
-        rate(ACROSS[2]),
-        rate(ACROSS[3]),
-        rate(ALONG[0]),
-        rate(ALONG[1]),
-        rate(ALONG[2]),
-        rate(ALONG[3]),
-    ];
-
-    fn jacobian(&self, y: &[f64; STATES], inputs: &Inputs, jac: &mut [f64]) {
-        let mut j: Matrix = [0.0; STATES * STATES];
-        DriveParams::jacobian(self, y, inputs, &mut j);
-        jac.copy_from_slice(&j);
-    }
+    /// The Jacobian of [`Dynamics::derivative`] in `y` at `(t, y)` on its
+    /// current branch, row-major into `jac` (`N * N` entries).
+    fn jacobian(&self, t: f64, y: &[f64; N], inputs: &Self::Inputs, jac: &mut [f64]);
 }
 
 /// The step policy (s): `max` between impacts, `fine` for `ring` after one.
@@ -93,28 +60,6 @@ pub struct Steps {
     pub ring: f64,
 }
 
-impl Steps {
-    /// The drive's policy: [`MAX_STEP`], [`FINE_STEP`], [`RING_TIME`].
-    pub const DRIVE: Self = Self {
-        max: MAX_STEP,
-        fine: FINE_STEP,
-        ring: RING_TIME,
-    };
-}
-
-/// Largest step (s): 10 steps per millisecond of output, 90 per mesh period of
-/// pair 1 at the nominal speed. Measured against the reference (BENCHMARKS.md):
-/// 2e-4 moves the paper-optimized LTE RMS by 6 %, 1e-4 by under 0.1 %.
-pub const MAX_STEP: f64 = 1e-4;
-/// Step while the drive rings after a tooth pair touches or leaves a flank (s):
-/// resolving the impact keeps its restitution, which L-stable coarse steps
-/// would damp to a fully plastic one and so change the rattling that follows.
-/// 5 us resolves pair 1's contact mode; 10 us moved the paper-optimized LTE
-/// peak-to-peak by 5 %, 5 us and 2.5 us agree with the reference within 0.5 %.
-pub const FINE_STEP: f64 = 5e-6;
-/// How long fine steps follow such a change (s): a few decay times of the
-/// contact modes (mesh zeta 0.07 at 7-90 kHz).
-pub const RING_TIME: f64 = 1e-4;
 /// Steps after which the Jacobian is refreshed even without a branch change
 /// (the drive's mesh stiffness drifts with the mesh position).
 const JACOBIAN_AGE: u32 = 8;
@@ -254,20 +199,14 @@ impl<const P: usize, const V: usize> Factorization<P, V> {
 
 /// Integrator state: everything needed to continue bit-exactly. A system of
 /// `N` states, `P` positions and `V` rates
-/// ([`SecondOrder`]) with inputs `I` and branches `B`; by default the drive.
+/// ([`SecondOrder`]) with inputs `I` and branches `B`.
 #[serde_as]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(bound(
     serialize = "I: Serialize, B: Serialize",
     deserialize = "I: Deserialize<'de>, B: DeserializeOwned"
 ))]
-pub struct Ros2<
-    const N: usize = STATES,
-    const P: usize = 15,
-    const V: usize = 14,
-    I = Inputs,
-    B = [Branch; 2],
-> {
+pub struct Ros2<const N: usize, const P: usize, const V: usize, I, B> {
     /// Current time (s).
     pub t: f64,
     /// Current state.
@@ -357,7 +296,7 @@ where
             }
         }
         let mut fresh = [0.0; N];
-        system.derivative(&self.y, &self.inputs, &mut fresh);
+        system.derivative(self.t, &self.y, &self.inputs, &mut fresh);
         super::same_derivative(&self.f, &fresh)
     }
 
@@ -368,7 +307,7 @@ where
         S::Switching: Switching<N, Branch = B>,
     {
         let mut f = [0.0; N];
-        system.derivative(&y, &inputs, &mut f);
+        system.derivative(t, &y, &inputs, &mut f);
         let track = Track::new(system.switching(), &y);
         Self {
             t,
@@ -404,7 +343,7 @@ where
     ) -> Result<(), IntegrationError> {
         let stale = self.jacobian_age >= JACOBIAN_AGE || self.jacobian_branch != self.track.branch;
         if stale {
-            system.jacobian(&self.y, &self.inputs, &mut self.jacobian);
+            system.jacobian(self.t, &self.y, &self.inputs, &mut self.jacobian);
             self.jacobian_age = 0;
             self.jacobian_branch = self.track.branch;
             self.track.stats.jacobians += 1;
@@ -441,7 +380,7 @@ where
             stage[i] = self.y[i] + h * k1[i];
         }
         let mut k2 = [0.0; N];
-        system.derivative(&stage, &self.inputs, &mut k2);
+        system.derivative(self.t + h, &stage, &self.inputs, &mut k2);
         for i in 0..N {
             k2[i] -= 2.0 * k1[i];
         }
@@ -451,7 +390,7 @@ where
             y[i] = self.y[i] + h * (1.5 * k1[i] + 0.5 * k2[i]);
         }
         let mut f = [0.0; N];
-        system.derivative(&y, &self.inputs, &mut f);
+        system.derivative(self.t + h, &y, &self.inputs, &mut f);
         self.track.stats.rhs_evaluations += 2;
         if !y.iter().all(|v| v.is_finite()) {
             return Err(IntegrationError::NonFinite { t: self.t });
@@ -472,7 +411,7 @@ where
     {
         if inputs != self.inputs {
             self.inputs = inputs;
-            system.derivative(&self.y, &self.inputs, &mut self.f);
+            system.derivative(self.t, &self.y, &self.inputs, &mut self.f);
             self.track.stats.rhs_evaluations += 1;
             self.jacobian_age = u32::MAX;
         }

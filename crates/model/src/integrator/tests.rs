@@ -33,7 +33,7 @@ impl Dynamics<2> for Oscillator {
     fn switching(&self) -> &Smooth {
         &Smooth
     }
-    fn derivative(&self, y: &[f64; 2], _: &(), dy: &mut [f64; 2]) {
+    fn derivative(&self, _: f64, y: &[f64; 2], _: &(), dy: &mut [f64; 2]) {
         dy[0] = y[1];
         dy[1] = -self.omega * self.omega * y[0] - 2.0 * self.zeta * self.omega * y[1];
     }
@@ -45,7 +45,7 @@ impl Dynamics<2> for Oscillator {
 impl SecondOrder<2, 1, 1> for Oscillator {
     const POSITIONS: [usize; 1] = [0];
     const RATES: [usize; 1] = [1];
-    fn jacobian(&self, _: &[f64; 2], _: &(), jac: &mut [f64]) {
+    fn jacobian(&self, _: f64, _: &[f64; 2], _: &(), jac: &mut [f64]) {
         jac.copy_from_slice(&[0.0, 1.0, -self.omega.powi(2), -2.0 * self.zeta * self.omega]);
     }
 }
@@ -192,7 +192,7 @@ impl Dynamics<2> for StiffPair {
     fn switching(&self) -> &Smooth {
         &Smooth
     }
-    fn derivative(&self, y: &[f64; 2], _: &(), dy: &mut [f64; 2]) {
+    fn derivative(&self, _: f64, y: &[f64; 2], _: &(), dy: &mut [f64; 2]) {
         // A = [[-1, FAST + 1], [0, FAST]].
         dy[0] = -y[0] + (FAST + 1.0) * y[1];
         dy[1] = FAST * y[1];
@@ -205,7 +205,7 @@ impl Dynamics<2> for StiffPair {
 impl SecondOrder<2, 0, 2> for StiffPair {
     const POSITIONS: [usize; 0] = [];
     const RATES: [usize; 2] = [0, 1];
-    fn jacobian(&self, _: &[f64; 2], _: &(), jac: &mut [f64]) {
+    fn jacobian(&self, _: f64, _: &[f64; 2], _: &(), jac: &mut [f64]) {
         jac.copy_from_slice(&[-1.0, FAST + 1.0, 0.0, FAST]);
     }
 }
@@ -285,7 +285,7 @@ impl Dynamics<2> for Gap {
     fn switching(&self) -> &Gap {
         self
     }
-    fn derivative(&self, y: &[f64; 2], _: &(), dy: &mut [f64; 2]) {
+    fn derivative(&self, _: f64, y: &[f64; 2], _: &(), dy: &mut [f64; 2]) {
         let wall = self.wall(y[0]);
         dy[0] = y[1];
         dy[1] = if wall == 0 {
@@ -304,7 +304,7 @@ impl Dynamics<2> for Gap {
 impl SecondOrder<2, 1, 1> for Gap {
     const POSITIONS: [usize; 1] = [0];
     const RATES: [usize; 1] = [1];
-    fn jacobian(&self, y: &[f64; 2], _: &(), jac: &mut [f64]) {
+    fn jacobian(&self, _: f64, y: &[f64; 2], _: &(), jac: &mut [f64]) {
         let stiff = f64::from(u8::from(self.wall(y[0]) != 0));
         let (w, z) = (self.omega, self.zeta);
         jac.copy_from_slice(&[0.0, 1.0, -stiff * w * w, -stiff * 2.0 * z * w]);
@@ -432,4 +432,73 @@ fn a_budget_allows_its_steps_and_then_names_itself() {
     // representable.
     assert_eq!(Budget::new(0.0, 1.0).left, Budget::BASE + 5_000_000);
     assert!(Budget::new(0.0, 1e300).spend(0.0).is_ok());
+}
+
+/// `x'' + omega^2 x = F cos(Omega t)` from rest: a law in time, whose
+/// solution is `F / (omega^2 - Omega^2) (cos Omega t - cos omega t)`.
+struct Forced {
+    omega: f64,
+    forcing: f64,
+}
+
+impl Dynamics<2> for Forced {
+    type Inputs = ();
+    type Switching = Smooth;
+    fn switching(&self) -> &Smooth {
+        &Smooth
+    }
+    fn derivative(&self, t: f64, y: &[f64; 2], _: &(), dy: &mut [f64; 2]) {
+        dy[0] = y[1];
+        dy[1] = -self.omega * self.omega * y[0] + (self.forcing * t).cos();
+    }
+    fn absolute_tolerances(&self) -> [f64; 2] {
+        [1e-10, 1e-10 * self.omega]
+    }
+}
+
+impl SecondOrder<2, 1, 1> for Forced {
+    const POSITIONS: [usize; 1] = [0];
+    const RATES: [usize; 1] = [1];
+    fn jacobian(&self, _: f64, _: &[f64; 2], _: &(), jac: &mut [f64]) {
+        jac.copy_from_slice(&[0.0, 1.0, -self.omega.powi(2), 0.0]);
+    }
+}
+
+impl Forced {
+    fn exact(&self, t: f64) -> f64 {
+        let (w, f) = (self.omega, self.forcing);
+        ((f * t).cos() - (w * t).cos()) / (w * w - f * f)
+    }
+}
+
+/// Both integrators follow a law in time to their order: each stage is
+/// evaluated at its own time (ROS2's second stage at t + h, Dormand-Prince's
+/// at its nodes). Evaluated at the step's start instead, ROS2 would be first
+/// order here and Dormand-Prince would miss its tolerance.
+#[test]
+fn a_law_in_time_is_followed_to_each_integrators_order() {
+    let o = Forced {
+        omega: 3.0,
+        forcing: 7.0,
+    };
+    let error = |h: f64| {
+        let mut i = Ros2::<2, 1, 1, (), ()>::new(&o, 0.0, [0.0, 0.0], (), fixed(h));
+        i.advance_to(&o, 2.0, ()).unwrap();
+        (i.y[0] - o.exact(2.0)).abs()
+    };
+    let errors = [4e-3, 2e-3, 1e-3].map(error);
+    for pair in errors.windows(2) {
+        let order = (pair[0] / pair[1]).log2();
+        assert!((order - 2.0).abs() < 0.1, "order {order} from {errors:?}");
+    }
+    let mut d = Dopri5::<2, (), ()>::new(&o, 0.0, [0.0, 0.0], (), 1e-3);
+    for k in 1..=4 {
+        let t = 0.5 * f64::from(k);
+        d.advance_to(&o, t, ()).unwrap();
+        assert!(
+            (d.y[0] - o.exact(t)).abs() < 1e-9,
+            "t {t}: {}",
+            d.y[0] - o.exact(t)
+        );
+    }
 }

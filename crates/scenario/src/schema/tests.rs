@@ -89,6 +89,7 @@ fn every_kind() -> Vec<(&'static str, Table)> {
         r#"drive={ kind = "prescribed_motion", speed_rev_s = 1.0 }"#,
         r#"load.torque={ kind = "linear", mean_nm = 1.0 }"#,
         r#"load.torque={ kind = "external" }"#,
+        r#"load.torque={ kind = "sine_in_time", mean_nm = 0.05, amplitude_nm = 0.1, frequency_hz = 2.0, phase_deg = 10.0 }"#,
     ] {
         let scenario = Scenario::load("paper-baseline", &[Edit::parse(set).unwrap()]).unwrap();
         scenarios.push((set, scenario));

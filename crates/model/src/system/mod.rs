@@ -11,6 +11,8 @@
 //!
 //! The layout of the state vector is named in [`crate::layout`].
 
+pub mod integration;
+
 use serde::{Deserialize, Serialize};
 use spurdyn_geometry::MeshPosition;
 
@@ -123,9 +125,10 @@ impl DriveParams {
         self.meshes[mesh].branch(self.position_of(mesh, y), self.approach(mesh, y))
     }
 
-    /// The derivative `dy` of state `y` under `inputs`; allocation-free.
+    /// The derivative `dy` of state `y` at time `t` (s) under `inputs`;
+    /// allocation-free. Time enters only through a load law given in it.
     #[inline]
-    pub fn derivative(&self, y: &State, inputs: &Inputs, dy: &mut State) -> Observation {
+    pub fn derivative(&self, t: f64, y: &State, inputs: &Inputs, dy: &mut State) -> Observation {
         let rb = &self.base_radius;
         let j = &self.inertia;
         let [i1, _, i] = self.ratios;
@@ -145,7 +148,7 @@ impl DriveParams {
         ];
         let (f1, f2) = (meshes[0].force, meshes[1].force);
 
-        let m5 = self.load.torque(y[THETA0], inputs.load_torque);
+        let m5 = self.load.torque(y[THETA0], t, inputs.load_torque);
         // The shaping torque adds to the torque drive's and the servo's; an
         // empty one is skipped rather than added as 0 (a -0 torque stays -0).
         let shaped = |m0: f64| {
@@ -226,6 +229,7 @@ impl DriveParams {
     // loops index several arrays by them on purpose.
     #[allow(clippy::needless_range_loop)]
     pub fn jacobian(&self, y: &State, inputs: &Inputs, jac: &mut Matrix) {
+        // Independent of time: a law in time has no slope in the state.
         jac.fill(0.0);
         let mut set = |row: usize, col: usize, value: f64| jac[row * STATES + col] += value;
         let rb = &self.base_radius;
