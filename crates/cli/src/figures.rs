@@ -653,6 +653,7 @@ mod tests {
                 binding2_n: 0.0,
                 interference1_m: 0.0,
                 interference2_m: 0.0,
+                counted: None,
             });
         }
         let lte = traces.lte.points();

@@ -362,6 +362,7 @@ mod tests {
             binding2_n: 20.0,
             interference1_m: 21.0,
             interference2_m: 22.0,
+            counted: None,
         }
     }
 

@@ -13,7 +13,7 @@ use crate::params::{CharacteristicFrequencies, DriveParams};
 use crate::signal::{
     SignalError, peak_prominences, peak_to_peak, rms, tone_amplitudes, unresolved,
 };
-use crate::simulation::Sample;
+use crate::simulation::{CountedChanges, Sample};
 
 /// Arcseconds per radian.
 pub const ARCSEC_PER_RAD: f64 = 180.0 * 3600.0 / std::f64::consts::PI;
@@ -67,9 +67,17 @@ pub struct Metrics {
     /// Fraction with pair 1's tooth pairs pressing on both flanks at once
     /// (errors beyond the backlash jam the mesh).
     pub pair1_both_flanks: f64,
-    /// Changes of pair 1's sampled contact state per second of window (a
-    /// lower bound: changes between samples are missed).
+    /// Changes of pair 1's contact state per second of window, a new state
+    /// counted once it has lasted 20 us (the integrator's settled count,
+    /// docs/model.md); for a static TE, which has no integrator, the
+    /// changes between samples.
     pub pair1_contact_changes_per_s: f64,
+    /// Every change of pair 1's contact state the integrator located, per
+    /// second (bounces of microseconds included); static: between samples.
+    pub pair1_raw_contact_changes_per_s: f64,
+    /// Changes between consecutive output samples, per second (a lower
+    /// bound: changes between samples are missed).
+    pub pair1_sampled_contact_changes_per_s: f64,
     /// Fraction of the window's samples with pair 2 on its drive flank.
     pub pair2_drive_flank: f64,
     /// Fraction with pair 2 separated.
@@ -78,8 +86,12 @@ pub struct Metrics {
     pub pair2_back_flank: f64,
     /// Fraction with pair 2 on both flanks.
     pub pair2_both_flanks: f64,
-    /// Changes of pair 2's sampled contact state per second of window.
+    /// Changes of pair 2's settled contact state per second of window.
     pub pair2_contact_changes_per_s: f64,
+    /// Every located change of pair 2's contact state, per second.
+    pub pair2_raw_contact_changes_per_s: f64,
+    /// Changes of pair 2's state between output samples, per second.
+    pub pair2_sampled_contact_changes_per_s: f64,
     /// Fraction of the window's samples with pair 1 binding: both sides
     /// carrying force at once, pressing against each other.
     pub pair1_binding_share: f64,
@@ -184,6 +196,8 @@ pub struct Accumulator<'a> {
     max_abs_force: [f64; 2],
     contacts: [ContactCounts; 2],
     binding: [Binding; 2],
+    /// (t, the integrator's counts) at the window's first and last samples.
+    counted: [Option<(f64, CountedChanges)>; 2],
 }
 
 /// How one pair bound over a window, gathered sample by sample.
@@ -217,6 +231,7 @@ impl<'a> Accumulator<'a> {
             max_abs_force: [0.0; 2],
             contacts: Default::default(),
             binding: Default::default(),
+            counted: [None; 2],
         }
     }
 
@@ -237,6 +252,29 @@ impl<'a> Accumulator<'a> {
         self.contacts[1].push(s.contact2);
         self.binding[0].push(s.binding1_n, s.interference1_m);
         self.binding[1].push(s.binding2_n, s.interference2_m);
+        if let Some(c) = s.counted {
+            self.counted[0].get_or_insert((s.t_s, c));
+            self.counted[1] = Some((s.t_s, c));
+        }
+    }
+
+    /// Per pair, the integrator's (settled, raw) changes per second over the
+    /// window, if the samples carried its counts.
+    fn counted_rates(&self) -> Option<[(f64, f64); 2]> {
+        let [(t0, first), (t1, last)] = [self.counted[0]?, self.counted[1]?];
+        let per_s = |a: u64, b: u64| {
+            if t1 > t0 {
+                (b - a) as f64 / (t1 - t0)
+            } else {
+                0.0
+            }
+        };
+        Some([0, 1].map(|m| {
+            (
+                per_s(first.settled[m], last.settled[m]),
+                per_s(first.raw[m], last.raw[m]),
+            )
+        }))
     }
 
     /// The window's LTE so far (rad), e.g. for its spectrum.
@@ -279,6 +317,10 @@ impl<'a> Accumulator<'a> {
         let amplitudes = tone_amplitudes(lte, rate, &named_hz)?;
         let mixed = unresolved(&named_hz, lte.len(), rate);
         let [pair1, pair2] = [0, 1].map(|i| self.contacts[i].shares(lte.len(), duration));
+        let [(settled1, raw1), (settled2, raw2)] = self.counted_rates().unwrap_or([
+            (pair1.changes_per_s, pair1.changes_per_s),
+            (pair2.changes_per_s, pair2.changes_per_s),
+        ]);
         Ok(Metrics {
             lte_pp_rad: pp,
             lte_pp_arcsec: pp * ARCSEC_PER_RAD,
@@ -311,12 +353,16 @@ impl<'a> Accumulator<'a> {
             pair1_separated: pair1.separated,
             pair1_back_flank: pair1.back_flank,
             pair1_both_flanks: pair1.both_flanks,
-            pair1_contact_changes_per_s: pair1.changes_per_s,
+            pair1_contact_changes_per_s: settled1,
+            pair1_raw_contact_changes_per_s: raw1,
+            pair1_sampled_contact_changes_per_s: pair1.changes_per_s,
             pair2_drive_flank: pair2.drive_flank,
             pair2_separated: pair2.separated,
             pair2_back_flank: pair2.back_flank,
             pair2_both_flanks: pair2.both_flanks,
-            pair2_contact_changes_per_s: pair2.changes_per_s,
+            pair2_contact_changes_per_s: settled2,
+            pair2_raw_contact_changes_per_s: raw2,
+            pair2_sampled_contact_changes_per_s: pair2.changes_per_s,
             pair1_binding_share: self.binding[0].samples as f64 / lte.len() as f64,
             pair1_max_interference_m: self.binding[0].interference,
             pair1_max_binding_force_n: self.binding[0].force,
@@ -394,6 +440,7 @@ mod tests {
                     binding2_n: if contact2 == 2 { k as f64 } else { 0.0 },
                     interference1_m: if contact1 == 2 { k as f64 * 1e-9 } else { 0.0 },
                     interference2_m: if contact2 == 2 { k as f64 * 1e-9 } else { 0.0 },
+                    counted: None,
                 }
             })
             .collect()
@@ -431,6 +478,16 @@ mod tests {
             [5.0 / 11.0, 3.0 / 11.0, 1.0 / 11.0, 2.0 / 11.0]
         );
         assert!((m.pair1_contact_changes_per_s - 500.0).abs() < 1e-9);
+        // Without an integrator's counts (a static TE) every count is the
+        // sampled one.
+        assert_eq!(
+            m.pair1_raw_contact_changes_per_s,
+            m.pair1_contact_changes_per_s
+        );
+        assert_eq!(
+            m.pair1_sampled_contact_changes_per_s,
+            m.pair1_contact_changes_per_s
+        );
         assert_eq!(
             [
                 m.pair2_drive_flank,
@@ -464,6 +521,34 @@ mod tests {
         // bins are 182 Hz, above all of them: none is resolved.
         assert_eq!(m.peaks.len(), 10);
         assert_eq!(m.unresolved_frequencies.len(), 10);
+    }
+
+    /// With an integrator's cumulative counts on the samples, the changes
+    /// per second are theirs over the window (its first to its last
+    /// sample), the sampled count kept beside them.
+    #[test]
+    fn integrator_counts_give_the_window_rates() {
+        let p = paper();
+        let mut s = samples(
+            0.02,
+            |t| 1e-5 * (t * 300.0).sin(),
+            |k| (1 - (k % 2) as i8, 1),
+        );
+        for (k, x) in s.iter_mut().enumerate() {
+            // 7 raw and 3 settled changes of pair 1 a millisecond; pair 2 none.
+            let k = k as u64;
+            x.counted = Some(CountedChanges {
+                raw: [7 * k + 100, 5],
+                settled: [3 * k + 10, 5],
+            });
+        }
+        let m = metrics(&p, &s, 0.005, 0.02, 1000.0).unwrap();
+        assert!((m.pair1_raw_contact_changes_per_s - 7000.0).abs() < 1e-9);
+        assert!((m.pair1_contact_changes_per_s - 3000.0).abs() < 1e-9);
+        assert_eq!(m.pair2_contact_changes_per_s, 0.0);
+        // The samples alternate between drive flank and separated: every
+        // sample step is a change.
+        assert!((m.pair1_sampled_contact_changes_per_s - 1000.0).abs() < 1e-9);
     }
 
     #[test]
@@ -631,7 +716,26 @@ mod tests {
             .filter(|w| w[0].contact1 != w[1].contact1)
             .count();
         let duration = kept.last().unwrap().t_s - kept[0].t_s;
-        assert_eq!(m.pair1_contact_changes_per_s, changes as f64 / duration);
+        assert_eq!(
+            m.pair1_sampled_contact_changes_per_s,
+            changes as f64 / duration
+        );
+        // The integrator's counts over the window, from the first and last
+        // window samples' cumulative counts.
+        let (first, last) = (
+            kept[0].counted.unwrap(),
+            kept.last().unwrap().counted.unwrap(),
+        );
+        assert_eq!(
+            m.pair1_contact_changes_per_s,
+            (last.settled[0] - first.settled[0]) as f64 / duration
+        );
+        assert_eq!(
+            m.pair1_raw_contact_changes_per_s,
+            (last.raw[0] - first.raw[0]) as f64 / duration
+        );
+        // Debouncing drops bounces; sampling at 1 kHz drops more.
+        assert!(m.pair1_raw_contact_changes_per_s >= m.pair1_contact_changes_per_s);
         // The preset binds on pair 1 and rattles: the figures are not trivial.
         assert!(m.pair1_binding_share > 0.0 && m.pair1_contact_changes_per_s > 10.0);
         assert_eq!(

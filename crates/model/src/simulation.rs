@@ -154,6 +154,20 @@ pub struct Sample {
     pub interference1_m: f64,
     /// Of pair 2 (m).
     pub interference2_m: f64,
+    /// The integrator's contact changes so far (dynamic runs; `None` for a
+    /// static equilibrium), for the metrics: not a channel.
+    #[serde(skip)]
+    pub counted: Option<CountedChanges>,
+}
+
+/// The contact changes an integrator has counted since the run's start,
+/// per pair ([`Stats::contact_changes`], [`Stats::settled_contact_changes`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct CountedChanges {
+    /// Every change of a pair's flank state, located as a branch change.
+    pub raw: [u64; 2],
+    /// Changes of the settled state (a state that lasted 20 us).
+    pub settled: [u64; 2],
 }
 
 impl Simulation {
@@ -288,12 +302,19 @@ impl Simulation {
 
     /// The outputs at the current state.
     pub fn sample(&self) -> Sample {
-        sample_of(
-            &self.params,
-            self.time(),
-            self.state.integrator.state(),
-            &self.state.inputs,
-        )
+        let stats = self.stats();
+        Sample {
+            counted: Some(CountedChanges {
+                raw: stats.contact_changes,
+                settled: stats.settled_contact_changes,
+            }),
+            ..sample_of(
+                &self.params,
+                self.time(),
+                self.state.integrator.state(),
+                &self.state.inputs,
+            )
+        }
     }
 }
 
@@ -332,5 +353,6 @@ pub fn sample_of(p: &DriveParams, t: f64, y: &State, inputs: &Inputs) -> Sample 
         binding2_n: o.meshes[1].binding_force(),
         interference1_m: o.meshes[0].interference,
         interference2_m: o.meshes[1].interference,
+        counted: None,
     }
 }

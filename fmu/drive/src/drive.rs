@@ -302,7 +302,9 @@ impl CoSimModel for DriveFmu {
     const MODEL_IDENTIFIER: &'static str = "SpurDynDrive";
     /// 2: the two-sided mesh (a branch holds the back side's stretch, the
     /// fast integrator's coupled block takes the cross-LOA bearings).
-    const STATE_VERSION: u32 = 2;
+    /// 3: the integrators track each contact's settled state (debounced
+    /// contact changes).
+    const STATE_VERSION: u32 = 3;
     type State = DriveState;
 
     fn info() -> ModelInfo {

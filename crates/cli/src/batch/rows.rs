@@ -75,6 +75,18 @@ const SCALARS: &[(&str, Scalar)] = &[
     ("pair2_binding_share", |m| m.pair2_binding_share),
     ("pair2_max_binding_force_n", |m| m.pair2_max_binding_force_n),
     ("pair2_max_interference_m", |m| m.pair2_max_interference_m),
+    ("pair1_raw_contact_changes_per_s", |m| {
+        m.pair1_raw_contact_changes_per_s
+    }),
+    ("pair1_sampled_contact_changes_per_s", |m| {
+        m.pair1_sampled_contact_changes_per_s
+    }),
+    ("pair2_raw_contact_changes_per_s", |m| {
+        m.pair2_raw_contact_changes_per_s
+    }),
+    ("pair2_sampled_contact_changes_per_s", |m| {
+        m.pair2_sampled_contact_changes_per_s
+    }),
 ];
 
 /// The metric columns, in order: [`SCALARS`], then `peak_<name>_rad` for
@@ -389,11 +401,15 @@ mod tests {
             pair1_back_flank: 15.0,
             pair1_both_flanks: 15.5,
             pair1_contact_changes_per_s: 16.0,
+            pair1_raw_contact_changes_per_s: 116.0,
+            pair1_sampled_contact_changes_per_s: 6.0,
             pair2_drive_flank: 17.0,
             pair2_separated: 18.0,
             pair2_back_flank: 19.0,
             pair2_both_flanks: 19.5,
             pair2_contact_changes_per_s: 20.0,
+            pair2_raw_contact_changes_per_s: 120.0,
+            pair2_sampled_contact_changes_per_s: 10.0,
             pair1_binding_share: 21.0,
             pair1_max_interference_m: 22.0,
             pair1_max_binding_force_n: 23.0,

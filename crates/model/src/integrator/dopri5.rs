@@ -104,6 +104,7 @@ impl<const N: usize, I: Copy + PartialEq, B: Copy + PartialEq> Dopri5<N, I, B> {
     {
         super::finite("t", [&self.t])?;
         super::finite("y", &self.y)?;
+        self.track.check(self.t)?;
         super::finite("k1", &self.k1)?;
         super::finite("atol", &self.atol)?;
         let positive = [self.h, self.rtol];
@@ -148,7 +149,7 @@ impl<const N: usize, I: Copy + PartialEq, B: Copy + PartialEq> Dopri5<N, I, B> {
             error_old: 1e-4,
             atol: system.absolute_tolerances().map(|a| a * tolerance_scale),
             rtol: RELATIVE_TOLERANCE * tolerance_scale,
-            track: Track::new(system.switching(), &y),
+            track: Track::new(system.switching(), t, &y),
         }
     }
 
@@ -248,7 +249,7 @@ impl<const N: usize, I: Copy + PartialEq, B: Copy + PartialEq> Dopri5<N, I, B> {
         self.t += step.h;
         self.y = step.y_new;
         self.k1 = step.k[6];
-        self.track.accept(switching, branch);
+        self.track.accept(switching, self.t, branch);
     }
 
     /// Integrates to `t_target` with `inputs` held.

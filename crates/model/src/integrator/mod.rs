@@ -55,6 +55,12 @@ pub trait Switching<const N: usize> {
     /// Whether going from `from` to `to` makes or breaks a contact: an impact,
     /// whose ringing the fast integrator follows with fine steps.
     fn impact(&self, from: &Self::Branch, to: &Self::Branch) -> bool;
+
+    /// How long a contact state must last to count in
+    /// [`Stats::settled_contact_changes`] (s); 0 counts every change.
+    fn debounce(&self) -> f64 {
+        0.0
+    }
 }
 
 /// A system an integrator advances: the drive alone, or the drive with further
@@ -160,6 +166,12 @@ pub struct Stats {
     /// branch change and is not counted: its count would depend on where
     /// steps happen to end.
     pub contact_changes: [u64; 2],
+    /// Changes of each counted contact's settled state: a new state counts
+    /// once it has lasted [`Switching::debounce`], so a bounce shorter than
+    /// that is no change (it returns to the settled state uncounted). The
+    /// count depends on the trajectory only, not on where steps end: a
+    /// state's duration is measured between located branch changes.
+    pub settled_contact_changes: [u64; 2],
     /// Jacobian evaluations (implicit integrator).
     pub jacobians: u64,
     /// LU factorisations (implicit integrator).
@@ -214,18 +226,29 @@ pub struct Track<B> {
     pub branch: B,
     /// The state of each counted contact.
     contact: [i8; 2],
+    /// Since when (s) each contact has been in its state.
+    since: [f64; 2],
+    /// The state each contact last held for the debounce time.
+    settled: [i8; 2],
     /// Counters.
     pub stats: Stats,
 }
 
 impl<B: Copy + PartialEq> Track<B> {
-    /// The bookkeeping at `y`, whose right-hand side has been evaluated once
-    /// (counted).
-    pub fn new<const N: usize, S: Switching<N, Branch = B>>(system: &S, y: &[f64; N]) -> Self {
+    /// The bookkeeping at `(t, y)`, whose right-hand side has been evaluated
+    /// once (counted).
+    pub fn new<const N: usize, S: Switching<N, Branch = B>>(
+        system: &S,
+        t: f64,
+        y: &[f64; N],
+    ) -> Self {
         let branch = system.branch(y);
+        let contact = system.contacts(&branch);
         Self {
             branch,
-            contact: system.contacts(&branch),
+            contact,
+            since: [t; 2],
+            settled: contact,
             stats: Stats {
                 rhs_evaluations: 1,
                 ..Stats::default()
@@ -233,20 +256,45 @@ impl<B: Copy + PartialEq> Track<B> {
         }
     }
 
-    /// Records an accepted step ending on `branch`.
-    pub fn accept<const N: usize, S: Switching<N, Branch = B>>(&mut self, system: &S, branch: B) {
+    /// Records an accepted step ending at `t` on `branch`.
+    pub fn accept<const N: usize, S: Switching<N, Branch = B>>(
+        &mut self,
+        system: &S,
+        t: f64,
+        branch: B,
+    ) {
         let contact = system.contacts(&branch);
-        for (count, (new, old)) in self
-            .stats
-            .contact_changes
-            .iter_mut()
-            .zip(contact.iter().zip(&self.contact))
-        {
-            *count += u64::from(new != old);
+        let debounce = system.debounce();
+        for (m, &new) in contact.iter().enumerate() {
+            // The state held until `t` settles if it lasted long enough.
+            self.settle(m, t, debounce);
+            if new != self.contact[m] {
+                self.stats.contact_changes[m] += 1;
+                self.contact[m] = new;
+                self.since[m] = t;
+                // With no debounce time the new state settles at once.
+                self.settle(m, t, debounce);
+            }
         }
         self.branch = branch;
-        self.contact = contact;
         self.stats.steps += 1;
+    }
+
+    /// Counts contact `m`'s state as settled once it has lasted `debounce`.
+    fn settle(&mut self, m: usize, t: f64, debounce: f64) {
+        if self.contact[m] != self.settled[m] && t - self.since[m] >= debounce {
+            self.settled[m] = self.contact[m];
+            self.stats.settled_contact_changes[m] += 1;
+        }
+    }
+
+    /// Checks a restored track: finite times, none after `t`.
+    pub fn check(&self, t: f64) -> Result<(), String> {
+        finite("since", &self.since)?;
+        if self.since.iter().any(|s| *s > t) {
+            return Err("a contact state starts after the current time".into());
+        }
+        Ok(())
     }
 
     /// If the branch at a step's end, `end`, differs from the current one, the

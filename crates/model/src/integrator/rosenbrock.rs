@@ -252,6 +252,7 @@ where
     pub fn check<S: SecondOrder<N, P, V, Inputs = I>>(&self, system: &S) -> Result<(), String> {
         super::finite("t", [&self.t, &self.fine_until])?;
         super::finite("y", &self.y)?;
+        self.track.check(self.t)?;
         super::finite("f", &self.f)?;
         let Steps { max, fine, ring } = self.steps;
         if !([max, fine].iter().all(|h| h.is_finite() && *h > 0.0)
@@ -308,7 +309,7 @@ where
     {
         let mut f = [0.0; N];
         system.derivative(t, &y, &inputs, &mut f);
-        let track = Track::new(system.switching(), &y);
+        let track = Track::new(system.switching(), t, &y);
         Self {
             t,
             y,
@@ -469,7 +470,7 @@ where
         self.f = trial.f;
         self.jacobian_age = self.jacobian_age.saturating_add(1);
         let before = self.track.branch;
-        self.track.accept(switching, branch);
+        self.track.accept(switching, self.t, branch);
         if switching.impact(&before, &branch) {
             self.fine_until = self.t + self.steps.ring;
         }

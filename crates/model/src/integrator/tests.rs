@@ -502,3 +502,63 @@ fn a_law_in_time_is_followed_to_each_integrators_order() {
         );
     }
 }
+
+/// A contact whose state is a step's given code, settling after `self.0` s.
+struct Debounced(f64);
+
+impl Switching<1> for Debounced {
+    type Branch = i8;
+    fn branch(&self, y: &[f64; 1]) -> i8 {
+        y[0] as i8
+    }
+    fn contacts(&self, b: &i8) -> [i8; 2] {
+        [*b, 0]
+    }
+    fn impact(&self, _: &i8, _: &i8) -> bool {
+        false
+    }
+    fn debounce(&self) -> f64 {
+        self.0
+    }
+}
+
+/// The settled count takes a new state once it has lasted the debounce
+/// time, wherever the steps end: a bounce that returns in time is no
+/// change, a state that lasts is one change however many steps it spans,
+/// and with no debounce time it equals the raw count.
+#[test]
+fn settled_contact_changes_skip_bounces_shorter_than_the_debounce_time() {
+    // (step end, state from then on): 1 from 0 s; 2 at 1 s for 0.5 s (a
+    // bounce); 1 again; 2 at 3 s for 2 s, seen at coarse step ends; 3 at
+    // 5 s for 1.2 s; back to 2 at 6.2 s; 2 to the end.
+    let steps = [
+        (0.5, 1),
+        (1.0, 2),
+        (1.5, 1),
+        (2.0, 1),
+        (3.0, 2),
+        (3.25, 2),
+        (3.5, 2),
+        (5.0, 3),
+        (6.2, 2),
+        (9.0, 2),
+    ];
+    let run = |debounce: f64| {
+        let system = Debounced(debounce);
+        let mut track = super::Track::new(&system, 0.0, &[1.0]);
+        for (t, state) in steps {
+            track.accept(&system, t, state);
+        }
+        track.stats
+    };
+    let stats = run(1.0);
+    assert_eq!(stats.contact_changes[0], 5);
+    // 1 -> 2 once 2 has lasted (seen at 5 s, after 2 s), 2 -> 3 (1.2 s),
+    // 3 -> 2 (seen at 9 s); the 0.5 s bounce to 2 and back is none.
+    assert_eq!(stats.settled_contact_changes[0], 3);
+    // A 0.4 s debounce lets the 0.5 s bounce through: every change counts.
+    assert_eq!(run(0.4).settled_contact_changes[0], 5);
+    assert_eq!(run(0.0).settled_contact_changes, run(0.0).contact_changes);
+    // Longer than every state but the last: only the last settles.
+    assert_eq!(run(2.5).settled_contact_changes[0], 1);
+}

@@ -12,6 +12,14 @@ use crate::params::DriveParams;
 
 use super::{Inputs, Matrix, STATES, State};
 
+/// How long a mesh's flank state must last to count as a contact change
+/// (s): a tooth pair that leaves a flank and returns within 20 us has
+/// bounced at a gap of nanometres (the contact modes ring at 7-90 kHz),
+/// below any tooth surface's roughness, and how many such bounces there
+/// are depends on the integrator more than on the drive (BENCHMARKS.md,
+/// issue 14). The raw count is kept beside it.
+pub const CONTACT_DEBOUNCE: f64 = 20e-6;
+
 /// The reference integrator on the drive alone.
 pub type DriveDopri5 = Dopri5<STATES, Inputs, [Branch; 2]>;
 /// The fast integrator on the drive alone: 15 positions, 14 rates.
@@ -46,6 +54,10 @@ impl<const N: usize> Switching<N> for DriveParams {
 
     fn impact(&self, from: &[Branch; 2], to: &[Branch; 2]) -> bool {
         from.iter().zip(to).any(|(a, b)| a.contacts != b.contacts)
+    }
+
+    fn debounce(&self) -> f64 {
+        CONTACT_DEBOUNCE
     }
 }
 
