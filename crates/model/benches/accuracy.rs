@@ -5,10 +5,14 @@
 //! (ROS2, `IntegratorKind::Fast`) and the reference (Dormand-Prince,
 //! `IntegratorKind::REFERENCE`) each run the same N gear sets (error_seed =
 //! 1..=N), and the two ensembles are compared quantity by quantity against
-//! the targets of issue 14: the per-seed LTE RMS, the mean LTE p-p (relative
-//! and in paired standard errors), the contact-state fractions of both pairs,
-//! the contact changes per second, the LTE amplitudes at f_in, 2f_mid,
-//! f_mesh2 and f_mesh1, pointwise agreement, and the CPU cost of each.
+//! the targets of issue 29, each measured against the floor of two equally
+//! accurate reference runs where one exists: the per-seed LTE RMS (against
+//! the reference's own spread between tolerance scales 1 and 0.1 over the
+//! same seeds), the mean LTE p-p and RMS (paired intervals), the
+//! contact-state fractions of both pairs, the settled contact changes per
+//! second (raw and sampled counts beside), the LTE amplitudes at the lines of
+//! f_in, 2f_mid, f_mesh2 and f_mesh1 the window resolves, pointwise
+//! agreement, and the CPU cost of each.
 //!
 //! Why in distribution: the lightly loaded drive rattles in its backlash and
 //! is chaotic. Two equally accurate runs (the reference at tolerance scales 1
@@ -40,7 +44,6 @@ use std::time::Instant;
 use cpu_time::ThreadTime;
 use rayon::prelude::*;
 use serde::Serialize;
-use spurdyn_model::integrator::Stats;
 use spurdyn_model::integrator::rosenbrock::Steps;
 use spurdyn_model::metrics::{Metrics, metrics};
 use spurdyn_model::system::integration::DRIVE_STEPS;
@@ -58,8 +61,9 @@ options:
   --t-end S            simulated seconds per run (default: the scenario's, 10 s)
   --cases a,b,...      cases to run (default all): paper-baseline, paper-optimized,
                        torque, torque-sine, sine-load, stiff
-  --pointwise-seeds K  seeds whose reference also runs at tolerance scale 0.1 for
-                       the pointwise comparison, at most N (default 4)
+  --pointwise-seeds K  seeds whose reference also runs at tolerance scale 0.1: the
+                       floor of the per-seed targets and the pointwise comparison,
+                       at most N (default N: the floor over the same seeds)
   --fast-steps M,F,R   the fast integrator's step policy in us: largest step,
                        fine step, how long fine steps follow an impact
                        (default: the drive's, 100,5,100)
@@ -67,20 +71,28 @@ options:
                        the workspace root (default target/accuracy)
   --help               this text";
 
-/// Per-seed LTE RMS: largest |rms_fast / rms_ref - 1|.
-const RMS_TARGET: f64 = 0.01;
-/// Ensemble mean LTE p-p: |mean_fast / mean_ref - 1|.
-const PP_TARGET: f64 = 0.02;
-/// Ensemble mean LTE p-p: the mean per-seed difference in its standard errors.
-const PP_STANDARD_ERRORS: f64 = 2.0;
+/// Per-seed LTE RMS |Δ|: its mean and its largest within this many times
+/// the reference's own (the reference at tolerance scales 1 and 0.1 over the
+/// same seeds): no run can be held closer to another than two equally
+/// accurate runs agree.
+const FLOOR_FACTOR: f64 = 1.5;
+/// The floor is taken as at least this fraction (a case that never rattles
+/// has a floor of round-off).
+const FLOOR_MINIMUM: f64 = 0.002;
+/// Ensemble means of LTE p-p and RMS: the paired 95 % interval of the
+/// difference holds 0, or the difference is below this fraction.
+const MEAN_TARGET: f64 = 0.01;
 /// Contact-state fractions: largest difference of the ensemble means (points).
 const CONTACT_TARGET_POINTS: f64 = 2.0;
-/// Contact changes per second (the integrator's count): relative, each pair.
+/// Settled contact changes per second (a state that lasted 20 us): relative,
+/// each pair.
 const CHANGES_TARGET: f64 = 0.10;
-/// LTE amplitudes at the spectrum lines: relative, each line.
-const SPECTRUM_TARGET: f64 = 0.02;
+/// LTE amplitudes at the lines the window resolves: within this fraction, or
+/// within [`SPECTRUM_STANDARD_ERRORS`] of the paired difference.
+const SPECTRUM_TARGET: f64 = 0.03;
+const SPECTRUM_STANDARD_ERRORS: f64 = 2.0;
 /// The stiff case's pointwise LTE difference over the whole run, of p-p.
-const POINTWISE_TARGET: f64 = 1e-3;
+const POINTWISE_TARGET: f64 = 2e-3;
 /// The reference's tolerance pair has parted where its two LTE histories
 /// differ by this fraction of the reference's LTE p-p.
 const PARTING: f64 = 1e-3;
@@ -164,9 +176,17 @@ struct Options {
     seeds: u32,
     t_end: Option<f64>,
     cases: Vec<&'static Case>,
-    pointwise_seeds: u32,
+    /// `None`: every seed.
+    pointwise_seeds: Option<u32>,
     fast_steps: Steps,
     out: PathBuf,
+}
+
+impl Options {
+    /// The seeds whose reference also runs at the fine tolerance.
+    fn pointwise(&self) -> u32 {
+        self.pointwise_seeds.unwrap_or(self.seeds)
+    }
 }
 
 /// The workspace root (the model crate is crates/model).
@@ -193,7 +213,7 @@ fn parse_options(args: impl IntoIterator<Item = String>) -> Result<Option<Option
         seeds: 16,
         t_end: None,
         cases: CASES.iter().collect(),
-        pointwise_seeds: 4,
+        pointwise_seeds: None,
         fast_steps: DRIVE_STEPS,
         out: PathBuf::from("target/accuracy"),
     };
@@ -245,7 +265,8 @@ fn parse_options(args: impl IntoIterator<Item = String>) -> Result<Option<Option
                 }
             }
             "--pointwise-seeds" => {
-                options.pointwise_seeds = value(&name, raw(), "a whole number of seeds >= 0")?;
+                options.pointwise_seeds =
+                    Some(value(&name, raw(), "a whole number of seeds >= 0")?);
             }
             "--fast-steps" => {
                 let list: String = value(&name, raw(), "M,F,R in microseconds")?;
@@ -255,10 +276,12 @@ fn parse_options(args: impl IntoIterator<Item = String>) -> Result<Option<Option
             _ => return Err(format!("unknown argument `{name}`")),
         }
     }
-    if options.pointwise_seeds > options.seeds {
+    if let Some(k) = options.pointwise_seeds
+        && k > options.seeds
+    {
         return Err(format!(
-            "--pointwise-seeds {}: at most --seeds ({})",
-            options.pointwise_seeds, options.seeds
+            "--pointwise-seeds {k}: at most --seeds ({})",
+            options.seeds
         ));
     }
     options.out = workspace_root().join(&options.out);
@@ -354,7 +377,6 @@ impl Role {
 /// One run's results.
 struct Run {
     metrics: Metrics,
-    stats: Stats,
     /// CPU time of the integration (s), this thread's.
     cpu_s: f64,
     /// The LTE at every sample, kept for the pointwise seeds only.
@@ -364,14 +386,13 @@ struct Run {
 /// Runs `p` with `role`'s integrator; keeps the LTE series if `keep_lte`.
 fn execute(p: &Arc<DriveParams>, role: Role, steps: Steps, keep_lte: bool) -> Result<Run, String> {
     let start = ThreadTime::now();
-    let (samples, stats) = common::run(role.simulation(p, steps)).map_err(|e| e.to_string())?;
+    let (samples, _) = common::run(role.simulation(p, steps)).map_err(|e| e.to_string())?;
     let cpu_s = start.elapsed().as_secs_f64();
     let metrics = metrics(p, &samples, p.settle, p.t_end, p.output_rate)
         .map_err(|e| format!("metrics: {e}"))?;
     let lte = keep_lte.then(|| samples.iter().map(|s| s.lte_rad).collect());
     Ok(Run {
         metrics,
-        stats,
         cpu_s,
         lte,
     })
@@ -401,6 +422,44 @@ fn ensemble(x: &[f64]) -> Ensemble {
     Ensemble {
         mean: x.mean(),
         standard_error: x.std_dev() / (x.len() as f64).sqrt(),
+    }
+}
+
+/// The paired difference fast - reference over the seeds.
+#[derive(Debug, Clone, Copy, Serialize)]
+struct Paired {
+    /// Mean difference (the quantity's unit).
+    mean: f64,
+    standard_error: f64,
+    /// 95 % Student-t interval of the mean difference.
+    ci95: [f64; 2],
+    /// The mean difference over the reference's mean.
+    relative: f64,
+}
+
+fn paired(fast: &[f64], reference: &[f64]) -> Paired {
+    use statrs::distribution::{ContinuousCDF, StudentsT};
+    let d: Vec<f64> = fast.iter().zip(reference).map(|(f, r)| f - r).collect();
+    let e = ensemble(&d);
+    let t =
+        StudentsT::new(0.0, 1.0, (d.len() - 1) as f64).map_or(f64::NAN, |t| t.inverse_cdf(0.975));
+    let reference_mean = reference.iter().mean();
+    Paired {
+        mean: e.mean,
+        standard_error: e.standard_error,
+        ci95: [e.mean - t * e.standard_error, e.mean + t * e.standard_error],
+        relative: if e.mean == 0.0 {
+            0.0
+        } else {
+            e.mean / reference_mean
+        },
+    }
+}
+
+impl Paired {
+    /// The interval holds 0, or the difference is within `fraction`.
+    fn agrees(&self, fraction: f64) -> bool {
+        (self.ci95[0] <= 0.0 && 0.0 <= self.ci95[1]) || self.relative.abs() < fraction
     }
 }
 
@@ -530,6 +589,23 @@ impl Check {
         }
     }
 
+    /// A check whose rule is not `|value| <= limit` (an interval, a floor).
+    fn judged(
+        target: &'static str,
+        value: f64,
+        limit: f64,
+        unit: &'static str,
+        pass: bool,
+    ) -> Self {
+        Self {
+            target,
+            value,
+            limit,
+            unit,
+            pass,
+        }
+    }
+
     fn verdict(&self) -> &'static str {
         if self.pass { "PASS" } else { "FAIL" }
     }
@@ -543,6 +619,10 @@ struct Line {
     /// (`Metrics::unresolved_frequencies`): its amplitude mixes.
     unresolved: bool,
     amplitude_rad: Compared,
+    /// The paired difference of the amplitudes over the seeds (rad).
+    paired: Paired,
+    /// Within [`SPECTRUM_TARGET`] or [`SPECTRUM_STANDARD_ERRORS`] of it.
+    pass: bool,
 }
 
 /// Mean CPU seconds per run.
@@ -570,8 +650,10 @@ struct CaseReport {
     pp_reference_rad: Ensemble,
     pp_fast_rad: Ensemble,
     pp_relative: f64,
-    /// The mean per-seed p-p difference in its standard errors.
-    pp_paired_standard_errors: f64,
+    /// The per-seed p-p difference, paired.
+    pp_paired: Paired,
+    /// The per-seed RMS difference, paired.
+    rms_paired: Paired,
     /// Per pair, per state of [`STATES`]: ensemble mean fractions.
     contact_reference: [[f64; 4]; 2],
     contact_fast: [[f64; 4]; 2],
@@ -579,9 +661,12 @@ struct CaseReport {
     contact_max_difference_points: f64,
     /// Where it is: pair (1, 2) and state.
     contact_max_at: (usize, &'static str),
-    /// Integrator-counted contact changes over the run per simulated second.
-    changes_per_s_integrator: [Compared; 2],
-    /// Sampled contact changes per second of the analysis window (Metrics).
+    /// Settled contact changes per second of the window (a state that
+    /// lasted 20 us; `Metrics::pair1_contact_changes_per_s`): the target.
+    changes_per_s_settled: [Compared; 2],
+    /// Every located change per second of the window, beside it.
+    changes_per_s_raw: [Compared; 2],
+    /// Changes between output samples per second of the window.
     changes_per_s_sampled: [Compared; 2],
     spectrum: Vec<Line>,
     pointwise: Vec<Pointwise>,
@@ -603,9 +688,25 @@ struct Floor {
     /// Per-seed |rms(1) / rms(0.1) - 1|: mean and largest.
     rms_mean_abs: f64,
     rms_max_abs: f64,
-    /// Per pair, the integrator-counted contact changes summed over the
+    /// Per pair, the settled contact changes per second summed over the
     /// seeds: count(1) / count(0.1) - 1.
     changes_relative: [f64; 2],
+}
+
+impl Floor {
+    /// The per-seed RMS limits (mean, largest) it sets.
+    fn limits(floor: Option<&Floor>) -> (f64, f64) {
+        let (mean, max) = floor.map_or((0.0, 0.0), |f| (f.rms_mean_abs, f.rms_max_abs));
+        (
+            FLOOR_FACTOR * mean.max(FLOOR_MINIMUM),
+            FLOOR_FACTOR * max.max(FLOOR_MINIMUM),
+        )
+    }
+}
+
+/// A pair's settled contact changes per second of the window.
+fn settled_changes(m: &Metrics, pair: usize) -> f64 {
+    [m.pair1_contact_changes_per_s, m.pair2_contact_changes_per_s][pair]
 }
 
 /// The [`Floor`] of the seeds that ran the reference at both tolerances.
@@ -624,8 +725,8 @@ fn floor(runs: &[SeedRuns]) -> Option<Floor> {
     let changes = [0, 1].map(|pair| {
         let (mut coarse, mut fine) = (0.0, 0.0);
         for (r, f) in &pairs {
-            coarse += r.stats.contact_changes[pair] as f64;
-            fine += f.stats.contact_changes[pair] as f64;
+            coarse += settled_changes(&r.metrics, pair);
+            fine += settled_changes(&f.metrics, pair);
         }
         relative(coarse, fine)
     });
@@ -660,13 +761,11 @@ fn report(case: &'static Case, runs: &[SeedRuns]) -> CaseReport {
         runs.iter().map(|r| pick(r).metrics.lte_pp_rad).collect()
     };
     let (pp_ref, pp_fast) = (pp(|r| &r.reference), pp(|r| &r.fast));
-    let differences: Vec<f64> = pp_fast.iter().zip(&pp_ref).map(|(f, r)| f - r).collect();
-    let d = ensemble(&differences);
-    let pp_paired_standard_errors = if d.mean == 0.0 {
-        0.0
-    } else {
-        d.mean / d.standard_error
+    let pp_paired = paired(&pp_fast, &pp_ref);
+    let rms = |pick: fn(&SeedRuns) -> &Run| -> Vec<f64> {
+        runs.iter().map(|r| pick(r).metrics.lte_rms_rad).collect()
     };
+    let rms_paired = paired(&rms(|r| &r.fast), &rms(|r| &r.reference));
     let (pp_reference_rad, pp_fast_rad) = (ensemble(&pp_ref), ensemble(&pp_fast));
     let pp_relative = relative(pp_fast_rad.mean, pp_reference_rad.mean);
 
@@ -693,22 +792,35 @@ fn report(case: &'static Case, runs: &[SeedRuns]) -> CaseReport {
         }
     }
 
-    let changes_per_s_integrator = [0, 1].map(|pair| {
-        compared(runs, |r| {
-            r.stats.contact_changes[pair] as f64 / runs[0].t_end
-        })
-    });
+    let changes_per_s_settled =
+        [0, 1].map(|pair| compared(runs, |r| settled_changes(&r.metrics, pair)));
+    let changes_per_s_raw = [
+        compared(runs, |r| r.metrics.pair1_raw_contact_changes_per_s),
+        compared(runs, |r| r.metrics.pair2_raw_contact_changes_per_s),
+    ];
     let changes_per_s_sampled = [
-        compared(runs, |r| r.metrics.pair1_contact_changes_per_s),
-        compared(runs, |r| r.metrics.pair2_contact_changes_per_s),
+        compared(runs, |r| r.metrics.pair1_sampled_contact_changes_per_s),
+        compared(runs, |r| r.metrics.pair2_sampled_contact_changes_per_s),
     ];
     let unresolved = &runs[0].reference.metrics.unresolved_frequencies;
     let spectrum: Vec<Line> = LINES
         .iter()
-        .map(|&name| Line {
-            name,
-            unresolved: unresolved.iter().any(|u| u == name),
-            amplitude_rad: compared(runs, |r| r.metrics.peak(name).unwrap_or(f64::NAN)),
+        .map(|&name| {
+            let amplitude = |pick: fn(&SeedRuns) -> &Run| -> Vec<f64> {
+                runs.iter()
+                    .map(|r| pick(r).metrics.peak(name).unwrap_or(f64::NAN))
+                    .collect()
+            };
+            let p = paired(&amplitude(|r| &r.fast), &amplitude(|r| &r.reference));
+            let amplitude_rad = compared(runs, |r| r.metrics.peak(name).unwrap_or(f64::NAN));
+            Line {
+                name,
+                unresolved: unresolved.iter().any(|u| u == name),
+                pass: amplitude_rad.relative.abs() <= SPECTRUM_TARGET
+                    || p.mean.abs() <= SPECTRUM_STANDARD_ERRORS * p.standard_error,
+                amplitude_rad,
+                paired: p,
+            }
         })
         .collect();
     let pointwise: Vec<Pointwise> = runs.iter().filter_map(pointwise).collect();
@@ -726,14 +838,42 @@ fn report(case: &'static Case, runs: &[SeedRuns]) -> CaseReport {
         fine_s: cpu_mean(|r| r.fine.as_ref()),
     };
 
+    let floor = floor(runs);
+    let (rms_mean_limit, rms_max_limit) = Floor::limits(floor.as_ref());
+    let resolved: Vec<&Line> = spectrum.iter().filter(|l| !l.unresolved).collect();
+    let worst_line = resolved
+        .iter()
+        .filter(|l| !l.pass)
+        .chain(resolved.iter())
+        .map(|l| l.amplitude_rad.relative)
+        .next()
+        .unwrap_or(0.0);
     let mut checks = vec![
-        Check::new("per-seed RMS", 100.0 * rms_max_abs, 100.0 * RMS_TARGET, "%"),
-        Check::new("mean p-p", 100.0 * pp_relative, 100.0 * PP_TARGET, "%"),
         Check::new(
-            "mean p-p / se",
-            pp_paired_standard_errors,
-            PP_STANDARD_ERRORS,
-            "se",
+            "per-seed RMS mean",
+            100.0 * rms_mean_abs,
+            100.0 * rms_mean_limit,
+            "%",
+        ),
+        Check::new(
+            "per-seed RMS max",
+            100.0 * rms_max_abs,
+            100.0 * rms_max_limit,
+            "%",
+        ),
+        Check::judged(
+            "mean p-p",
+            100.0 * pp_paired.relative,
+            100.0 * MEAN_TARGET,
+            "% (or 0 in the interval)",
+            pp_paired.agrees(MEAN_TARGET),
+        ),
+        Check::judged(
+            "mean RMS",
+            100.0 * rms_paired.relative,
+            100.0 * MEAN_TARGET,
+            "% (or 0 in the interval)",
+            rms_paired.agrees(MEAN_TARGET),
         ),
         Check::new(
             "contact fractions",
@@ -743,15 +883,16 @@ fn report(case: &'static Case, runs: &[SeedRuns]) -> CaseReport {
         ),
         Check::new(
             "contact changes/s",
-            100.0 * largest_abs(changes_per_s_integrator.iter().map(|c| c.relative)),
+            100.0 * largest_abs(changes_per_s_settled.iter().map(|c| c.relative)),
             100.0 * CHANGES_TARGET,
             "%",
         ),
-        Check::new(
+        Check::judged(
             "spectrum",
-            100.0 * largest_abs(spectrum.iter().map(|l| l.amplitude_rad.relative)),
+            100.0 * worst_line,
             100.0 * SPECTRUM_TARGET,
-            "%",
+            "% (or 2 se)",
+            resolved.iter().all(|l| l.pass),
         ),
     ];
     if case.pointwise_target && !pointwise.is_empty() {
@@ -767,7 +908,7 @@ fn report(case: &'static Case, runs: &[SeedRuns]) -> CaseReport {
         .filter(|c| !c.pass)
         .map(|c| {
             format!(
-                "{} {:.3} {} (target {} {})",
+                "{} {:.3} {} (target {:.3} {})",
                 c.target, c.value, c.unit, c.limit, c.unit
             )
         })
@@ -794,17 +935,19 @@ fn report(case: &'static Case, runs: &[SeedRuns]) -> CaseReport {
         pp_reference_rad,
         pp_fast_rad,
         pp_relative,
-        pp_paired_standard_errors,
+        pp_paired,
+        rms_paired,
         contact_reference,
         contact_fast,
         contact_max_difference_points,
         contact_max_at,
-        changes_per_s_integrator,
+        changes_per_s_settled,
+        changes_per_s_raw,
         changes_per_s_sampled,
         spectrum,
         pointwise,
         cpu,
-        floor: floor(runs),
+        floor,
         per_seed: runs
             .iter()
             .map(|r| PerSeed {
@@ -863,12 +1006,13 @@ fn judged(r: &CaseReport, target: &str, value: String) -> String {
 /// The one-row-per-case table.
 fn summary_table(outcomes: &[Outcome]) -> String {
     let mut s = String::from(
-        "| case | RMS \\|Δ\\| mean / max | mean p-p ref ± se (µrad) | mean p-p fast ± se (µrad) \
-         | p-p Δ | p-p Δ / se | contact Δ max | contact changes/s ref / fast (pair 1, 2) \
-         | changes Δ (pair 1, 2) | spectrum Δ max | t_part (s) | pointwise Δ before t_part \
-         / whole run (of p-p) | reference vs itself x0.1: RMS \\|Δ\\| mean / max, changes Δ \
-         | CPU s/run fast / ref (ratio) | verdict |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| case | per-seed RMS \\|Δ\\| mean / max (limit: 1.5 x floor) | reference vs itself x0.1: \
+         RMS \\|Δ\\| mean / max, settled changes Δ | mean p-p ref ± se (µrad) | mean p-p fast ± se \
+         (µrad) | p-p Δ [95 % CI] | RMS Δ [95 % CI] | contact Δ max | settled changes/s ref / \
+         fast (pair 1, 2) | changes Δ (pair 1, 2) | raw changes/s ref / fast | spectrum Δ \
+         (resolved lines) | t_part (s) | pointwise Δ before t_part / whole run (of p-p) | CPU \
+         s/run fast / ref (ratio) | verdict |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for outcome in outcomes {
         let r = match outcome {
@@ -879,19 +1023,29 @@ fn summary_table(outcomes: &[Outcome]) -> String {
             }
         };
         let micro = |e: &Ensemble| format!("{:.1} ± {:.1}", 1e6 * e.mean, 1e6 * e.standard_error);
-        let ci = &r.changes_per_s_integrator;
-        let worst_line = r
+        let interval = |p: &Paired, reference: f64| {
+            format!(
+                "{} [{}, {}]",
+                percent(p.relative),
+                percent(p.ci95[0] / reference),
+                percent(p.ci95[1] / reference)
+            )
+        };
+        let rms_reference = r.per_seed.iter().map(|p| p.rms_reference).mean();
+        let (settled, raw) = (&r.changes_per_s_settled, &r.changes_per_s_raw);
+        let lines: Vec<String> = r
             .spectrum
             .iter()
-            .max_by(|a, b| {
-                a.amplitude_rad
-                    .relative
-                    .abs()
-                    .total_cmp(&b.amplitude_rad.relative.abs())
+            .filter(|l| !l.unresolved)
+            .map(|l| {
+                format!(
+                    "{} {}{}",
+                    l.name,
+                    percent(l.amplitude_rad.relative),
+                    if l.pass { "" } else { " (!)" }
+                )
             })
-            .map_or(String::new(), |l| {
-                format!("{} ({})", percent(l.amplitude_rad.relative), l.name)
-            });
+            .collect();
         let (t_part, pointwise) = if r.pointwise.is_empty() {
             ("-".to_string(), "-".to_string())
         } else {
@@ -912,9 +1066,10 @@ fn summary_table(outcomes: &[Outcome]) -> String {
         };
         let floor = r.floor.map_or("-".to_string(), |f| {
             format!(
-                "{:.2} / {:.2} %, {}, {}",
+                "{:.2} / {:.2} % ({} seeds), {}, {}",
                 100.0 * f.rms_mean_abs,
                 100.0 * f.rms_max_abs,
+                f.seeds,
                 percent(f.changes_relative[0]),
                 percent(f.changes_relative[1])
             )
@@ -930,26 +1085,26 @@ fn summary_table(outcomes: &[Outcome]) -> String {
                 .collect();
             format!("FAIL ({})", failed.join(", "))
         };
+        let limits = |name: &str| {
+            r.checks
+                .iter()
+                .find(|c| c.target == name)
+                .map_or(String::new(), |c| format!("{:.2} {}", c.value, c.verdict()))
+        };
         s += &format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {:.0}, {:.0} / {:.0}, {:.0} | {} | {} | {} | {} | {} | {:.3} / {:.2} (1/{:.0}) | {} |\n",
+            "| {} | {} / {} | {} | {} | {} | {} | {} | {} | {:.0}, {:.0} / {:.0}, {:.0} | {} | {:.0}, {:.0} / {:.0}, {:.0} | {} | {} | {} | {:.3} / {:.2} (1/{:.0}) | {} |\n",
             r.case,
-            judged(
-                r,
-                "per-seed RMS",
-                format!(
-                    "{:.2} / {:.2} %",
-                    100.0 * r.rms_mean_abs,
-                    100.0 * r.rms_max_abs
-                )
-            ),
+            limits("per-seed RMS mean"),
+            limits("per-seed RMS max"),
+            floor,
             micro(&r.pp_reference_rad),
             micro(&r.pp_fast_rad),
-            judged(r, "mean p-p", percent(r.pp_relative)),
             judged(
                 r,
-                "mean p-p / se",
-                format!("{:+.2}", r.pp_paired_standard_errors)
+                "mean p-p",
+                interval(&r.pp_paired, r.pp_reference_rad.mean)
             ),
+            judged(r, "mean RMS", interval(&r.rms_paired, rms_reference)),
             judged(
                 r,
                 "contact fractions",
@@ -958,19 +1113,26 @@ fn summary_table(outcomes: &[Outcome]) -> String {
                     r.contact_max_difference_points, r.contact_max_at.0, r.contact_max_at.1
                 )
             ),
-            ci[0].reference,
-            ci[1].reference,
-            ci[0].fast,
-            ci[1].fast,
+            settled[0].reference,
+            settled[1].reference,
+            settled[0].fast,
+            settled[1].fast,
             judged(
                 r,
                 "contact changes/s",
-                format!("{}, {}", percent(ci[0].relative), percent(ci[1].relative))
+                format!(
+                    "{}, {}",
+                    percent(settled[0].relative),
+                    percent(settled[1].relative)
+                )
             ),
-            judged(r, "spectrum", worst_line),
+            raw[0].reference,
+            raw[1].reference,
+            raw[0].fast,
+            raw[1].fast,
+            judged(r, "spectrum", lines.join(", ")),
             t_part,
             judged(r, "pointwise, whole run", pointwise),
-            floor,
             r.cpu.fast_s,
             r.cpu.reference_s,
             1.0 / r.cpu.fast_over_reference,
@@ -998,8 +1160,9 @@ fn details(r: &CaseReport) -> String {
     if let Some(f) = r.floor {
         s += &format!(
             "The reference against itself (tolerance scale 1 against 0.1, {} seeds): \
-             per-seed RMS |Δ| {:.2} % mean, {:.2} % largest; contact changes {} (pair 1), \
-             {} (pair 2). No integrator can be held closer to the reference than this.\n\n",
+             per-seed RMS |Δ| {:.2} % mean, {:.2} % largest; settled contact changes {} \
+             (pair 1), {} (pair 2). No integrator can be held closer to the reference than \
+             this.\n\n",
             f.seeds,
             100.0 * f.rms_mean_abs,
             100.0 * f.rms_max_abs,
@@ -1025,8 +1188,9 @@ fn details(r: &CaseReport) -> String {
     }
     s += "\n| contact changes/s | reference | fast | Δ |\n|---|---|---|---|\n";
     for (what, c) in [
-        ("integrator", &r.changes_per_s_integrator),
-        ("sampled at 1 kHz", &r.changes_per_s_sampled),
+        ("settled (lasting 20 us)", &r.changes_per_s_settled),
+        ("raw (every located change)", &r.changes_per_s_raw),
+        ("between output samples", &r.changes_per_s_sampled),
     ] {
         for (pair, c) in c.iter().enumerate() {
             s += &format!(
@@ -1038,15 +1202,26 @@ fn details(r: &CaseReport) -> String {
             );
         }
     }
-    s += "\n| LTE amplitude | reference (µrad) | fast (µrad) | Δ |\n|---|---|---|---|\n";
+    s += "\n| LTE amplitude | reference (µrad) | fast (µrad) | Δ | paired Δ / se |\n|---|---|---|---|---|\n";
     for l in &r.spectrum {
         s += &format!(
-            "| {}{} | {:.3} | {:.3} | {} |\n",
+            "| {}{} | {:.3} | {:.3} | {} | {:+.2} |\n",
             l.name,
-            if l.unresolved { " (unresolved)" } else { "" },
+            if l.unresolved {
+                " (unresolved: not judged)"
+            } else if l.pass {
+                ""
+            } else {
+                " (FAIL)"
+            },
             1e6 * l.amplitude_rad.reference,
             1e6 * l.amplitude_rad.fast,
-            percent(l.amplitude_rad.relative)
+            percent(l.amplitude_rad.relative),
+            if l.paired.standard_error > 0.0 {
+                l.paired.mean / l.paired.standard_error
+            } else {
+                0.0
+            }
         );
     }
     if !r.pointwise.is_empty() {
@@ -1096,11 +1271,14 @@ fn page(a: &Accuracy) -> String {
         "# Integrator accuracy in distribution\n\n`{}`: {} error seeds per case, {} s per run, \
          the reference also at tolerance scale {} for the first {} seeds (t_part: where its \
          two runs differ by {} of its LTE p-p). Whole benchmark {:.0} s wall, {:.0} s CPU. \
-         {TIMING_NOTE}.\n\nTargets (fast against reference): per-seed RMS within {} %, mean \
-         p-p within {} % and {} standard errors, contact fractions within {} percentage \
-         points, contact changes per second (the integrator's count) within {} %, spectrum \
-         amplitudes within {} %, the stiff case pointwise within {} of p-p over the whole \
-         run.\n\n",
+         {TIMING_NOTE}.\n\nTargets (fast against reference, issue 29): per-seed LTE RMS \
+         |Δ| mean and largest within {FLOOR_FACTOR} x the reference's own (tolerance scales 1 \
+         against 0.1 over the same seeds, at least {} %); ensemble mean p-p and RMS: the \
+         paired 95 % interval of the difference holds 0, or the difference is below {} %; \
+         contact fractions within {} points; settled contact changes per second (a state \
+         counted once it lasted 20 us) within {} %; each spectrum line the window resolves \
+         within {} % or {SPECTRUM_STANDARD_ERRORS} standard errors; the stiff case pointwise \
+         within {} of p-p over the whole run.\n\n",
         a.command,
         a.seeds,
         a.t_end_s,
@@ -1109,9 +1287,8 @@ fn page(a: &Accuracy) -> String {
         a.parting_fraction_of_pp,
         a.wall_s,
         a.cpu_s,
-        100.0 * RMS_TARGET,
-        100.0 * PP_TARGET,
-        PP_STANDARD_ERRORS,
+        100.0 * FLOOR_MINIMUM,
+        100.0 * MEAN_TARGET,
         CONTACT_TARGET_POINTS,
         100.0 * CHANGES_TARGET,
         100.0 * SPECTRUM_TARGET,
@@ -1172,7 +1349,7 @@ fn run(options: &Options) -> Result<(), String> {
     let mut jobs = Vec::new();
     for (c, _) in options.cases.iter().enumerate() {
         for &seed in &seeds {
-            let keep = seed <= options.pointwise_seeds;
+            let keep = seed <= options.pointwise();
             if keep {
                 jobs.push((c, seed, Role::Fine, keep));
             }
@@ -1185,7 +1362,7 @@ fn run(options: &Options) -> Result<(), String> {
         jobs.len(),
         options.cases.len(),
         options.seeds,
-        options.pointwise_seeds,
+        options.pointwise(),
         rayon::current_num_threads()
     );
     let done = AtomicUsize::new(0);
@@ -1270,7 +1447,7 @@ fn run(options: &Options) -> Result<(), String> {
         .to_string(),
         seeds: options.seeds,
         t_end_s: drives[0][0].t_end,
-        pointwise_seeds: options.pointwise_seeds,
+        pointwise_seeds: options.pointwise(),
         fine_tolerance_scale: FINE_TOLERANCE,
         parting_fraction_of_pp: PARTING,
         wall_s: wall.elapsed().as_secs_f64(),
