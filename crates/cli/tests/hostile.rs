@@ -9,7 +9,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use common::{json, listing, ok, stderr, temp_dir};
+use common::{args, json, listing, ok, stderr, temp_dir};
 
 /// Runs `spurdyn` with backtraces asked for (a panic would print one).
 fn run(args: &[&str]) -> Output {
@@ -51,8 +51,8 @@ fn read(p: &Path) -> Vec<u8> {
     std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
-/// A small static study (errors on against nearly off), with `extra`
-/// appended to the file: cheap runs whose claim is true by construction.
+/// A small static study (errors on against nearly off, by construction:
+/// `common::ERRORS_ON_OFF`) with `head` and `extra` added.
 fn study_file(dir: &Path, name: &str, head: &str, extra: &str) -> PathBuf {
     let file = dir.join(format!("{name}.toml"));
     std::fs::write(
@@ -65,34 +65,10 @@ t_end_s = 1.5
 [quick]
 seeds = 2
 t_end_s = 1.5
-[[case]]
-id = "on"
-label = "all errors"
-static = true
-[[case]]
-id = "off"
-label = "almost none"
-static = true
-set = ["pair1.profile_error_scale=0.01", "pair1.index_error_scale=0.01", "pair2.profile_error_scale=0.01", "pair2.index_error_scale=0.01"]
+{}
 {extra}
-[[figure]]
-id = "f1"
-name = "on-off"
-title = "errors on and off"
-kind = "time"
-units = ["off", "on"]
-[[claim]]
-id = "raise"
-statement = "errors raise the static TE"
-figure = "f1"
-reason = "by construction"
-[[claim.test]]
-kind = "paired"
-a = "off"
-b = "on"
-metric = "lte_pp_rad"
-expect = "higher"
-"#
+"#,
+            common::ERRORS_ON_OFF
         ),
     )
     .unwrap();
@@ -199,7 +175,7 @@ fn bad_inputs_are_refused_before_the_first_run_naming_the_culprit() {
     let verify = study(
         "verify",
         "seeds = 2",
-        "[[optimization]]\nid = \"o\"\nlabel = \"o\"\nclaim = \"raise\"\nscenario = \"paper-optimized\"\nvary = [\"load.torque.amplitude_nm=0:0.4\"]\nbudget = 4\nquick_budget = 4\nverify_seeds = 2\nquick_verify_seeds = 2\nverify_seed0 = 101\n",
+        "[[optimization]]\nid = \"o\"\nlabel = \"o\"\nclaim = \"true\"\nscenario = \"paper-optimized\"\nvary = [\"load.torque.amplitude_nm=0:0.4\"]\nbudget = 4\nquick_budget = 4\nverify_seeds = 2\nquick_verify_seeds = 2\nverify_seed0 = 101\n",
     );
     refused(
         &["study", text(&verify), "--seeds", "101", "--out", o],
@@ -207,27 +183,7 @@ fn bad_inputs_are_refused_before_the_first_run_naming_the_culprit() {
         &out,
     );
     // optimize.
-    const OPTIMIZE: &[&str] = &[
-        "optimize",
-        "--static",
-        "--scenario",
-        "paper-optimized",
-        "--vary",
-        "load.torque.amplitude_nm=0:0.4",
-        "--seeds",
-        "1:3",
-        "--verify-seeds",
-        "11:13",
-        "--quiet",
-    ];
-    let optimize = |more: &[&'static str]| -> Vec<String> {
-        OPTIMIZE
-            .iter()
-            .chain(more)
-            .map(|s| s.to_string())
-            .chain(["--out".into(), o.to_string()])
-            .collect()
-    };
+    let optimize = |more: &[&str]| args(&[common::OPTIMIZE_AMPLITUDE, more, &["--out", o]]);
     // Eight discrete keys of ten values: 10^8 combinations, counted, not built.
     let distinct: Vec<String> = [
         "pair1.profile_error_scale",
@@ -253,7 +209,6 @@ fn bad_inputs_are_refused_before_the_first_run_naming_the_culprit() {
     let mut crash: Vec<&str> = vec!["optimize", "--static", "--budget", "3", "--out", o];
     crash.extend(distinct.iter().map(String::as_str));
     refused(&crash, &["100000000 combinations", "--budget 3"], &out);
-    let strs = |v: &[String]| -> Vec<String> { v.to_vec() };
     let refused_all = |args: Vec<String>, expected: &[&str]| {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
         refused(&args, expected, &out)
@@ -274,30 +229,15 @@ fn bad_inputs_are_refused_before_the_first_run_naming_the_culprit() {
         o,
     ]);
     refused(&beyond, &["--seeds", "largest error_seed"], &out);
-    refused_all(
-        strs(&optimize(&["--budget", "1000000"])),
-        &["--budget 1000000"],
-    );
+    refused_all(optimize(&["--budget", "1000000"]), &["--budget 1000000"]);
     // compare: runs that all would fail are refused naming the side or option.
-    const COMPARE: &[&str] = &[
-        "compare",
-        "--scenario",
-        "paper-baseline",
-        "--scenario",
-        "paper-optimized",
-        "--static-a",
-        "--static-b",
-        "--seeds",
-        "1:2",
-        "--quiet",
-    ];
-    let compare = |more: &[&'static str]| -> Vec<String> {
-        COMPARE
-            .iter()
-            .chain(more)
-            .map(|s| s.to_string())
-            .chain(["--out".into(), o.to_string()])
-            .collect()
+    let compare = |more: &[&str]| {
+        args(&[
+            common::COMPARE_PRESETS,
+            &["--seeds", "1:2"],
+            more,
+            &["--out", o],
+        ])
     };
     refused_all(
         compare(&["--set", "load.torque.torque_nm=1e300"]),
@@ -377,44 +317,21 @@ fn a_directory_of_another_kind_or_in_use_is_refused() {
     let file = study_file(&dir, "plain", "seeds = 2", "");
     ok(&["study", text(&file), "--out", text(&finished), "--quiet"]);
     let o = text(&finished);
-    refused(
-        &[
-            "optimize",
-            "--static",
-            "--scenario",
-            "paper-optimized",
-            "--vary",
-            "load.torque.amplitude_nm=0:0.4",
-            "--seeds",
-            "1:2",
-            "--verify-seeds",
-            "11:12",
-            "--out",
-            o,
-        ],
+    let refuse = |v: Vec<String>, expected: &[&str], out: &Path| {
+        refused(
+            &v.iter().map(String::as_str).collect::<Vec<_>>(),
+            expected,
+            out,
+        )
+    };
+    refuse(
+        args(&[common::OPTIMIZE_AMPLITUDE, &["--out", o]]),
         &["the results of a study", "an optimization", "--force"],
         &finished,
     );
-    let compare = |out: &str| {
-        vec![
-            "compare".to_string(),
-            "--scenario".into(),
-            "paper-baseline".into(),
-            "--scenario".into(),
-            "paper-optimized".into(),
-            "--static-a".into(),
-            "--static-b".into(),
-            "--seeds".into(),
-            "1:2".into(),
-            "--quiet".into(),
-            "--out".into(),
-            out.into(),
-        ]
-    };
-    let args = compare(o);
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    refused(
-        &args,
+    let compare = |out: &str| args(&[common::COMPARE_PRESETS, &["--seeds", "1:2", "--out", out]]);
+    refuse(
+        compare(o),
         &["the results of a study", "a comparison"],
         &finished,
     );
@@ -424,15 +341,12 @@ fn a_directory_of_another_kind_or_in_use_is_refused() {
     let mut holder = std::fs::File::create(busy.join(".lock")).unwrap();
     std::io::Write::write_all(&mut holder, b"pid 4242: spurdyn compare\n").unwrap();
     holder.lock().unwrap();
-    let args = compare(text(&busy));
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    refused(&args, &["in use", "pid 4242"], &busy);
+    refuse(compare(text(&busy)), &["in use", "pid 4242"], &busy);
     drop(holder);
     // --force clears the study's files for the comparison.
     let mut forced = compare(o);
     forced.push("--force".into());
-    let forced: Vec<&str> = forced.iter().map(String::as_str).collect();
-    ok(&forced);
+    ok(&forced.iter().map(String::as_str).collect::<Vec<_>>());
     assert!(!finished.join("study.csv").exists());
     assert!(finished.join("compare.json").exists());
 }
@@ -449,7 +363,7 @@ fn a_study_keeps_its_lock_until_its_report_is_written() {
         &dir,
         "optimizing",
         "seeds = 2",
-        "[[optimization]]\nid = \"o\"\nlabel = \"o\"\nclaim = \"raise\"\nscenario = \"paper-optimized\"\nvary = [\"load.torque.amplitude_nm=0:0.4\"]\nbudget = 6\nquick_budget = 6\nverify_seeds = 2\nquick_verify_seeds = 2\nverify_seed0 = 101\n",
+        "[[optimization]]\nid = \"o\"\nlabel = \"o\"\nclaim = \"true\"\nscenario = \"paper-optimized\"\nvary = [\"load.torque.amplitude_nm=0:0.4\"]\nbudget = 6\nquick_budget = 6\nverify_seeds = 2\nquick_verify_seeds = 2\nverify_seed0 = 101\n",
     );
     let first = Command::new(env!("CARGO_BIN_EXE_spurdyn"))
         .args(["study", text(&file), "--out", text(&out), "--quiet"])
@@ -537,12 +451,12 @@ fn failed_runs_fail_the_command_and_resume_retries_them() {
     };
     assert_eq!(study(&["--stop-after", "0"]).status.code(), Some(1));
     std::fs::create_dir_all(broken.join("cases")).unwrap();
-    std::fs::write(broken.join("cases").join("on.s2"), "in the way").unwrap();
+    std::fs::write(broken.join("cases").join("errors-on.s2"), "in the way").unwrap();
     let failed = study(&["--resume"]);
     let message = stderr(&failed);
     assert_eq!(failed.status.code(), Some(1), "{message}");
     assert!(
-        message.contains("1 of 4 runs failed") && message.contains("on.s2"),
+        message.contains("1 of 4 runs failed") && message.contains("errors-on.s2"),
         "{message}"
     );
     let report = json(&broken.join("report.json"));
@@ -552,7 +466,7 @@ fn failed_runs_fail_the_command_and_resume_retries_them() {
         md.contains("**not resolved**") && !md.contains("NaN"),
         "{md}"
     );
-    std::fs::remove_file(broken.join("cases").join("on.s2")).unwrap();
+    std::fs::remove_file(broken.join("cases").join("errors-on.s2")).unwrap();
     let resumed = study(&["--resume"]);
     assert!(resumed.status.success(), "{}", stderr(&resumed));
     for f in ["study.csv", "report.json", "REPORT.md"] {
@@ -562,26 +476,13 @@ fn failed_runs_fail_the_command_and_resume_retries_them() {
     // A comparison interrupted in side A resumes (side B not yet begun);
     // one whose run fails names the side and writes no comparison.
     let compare = |out: &Path, more: &[&str]| {
-        let mut v = vec![
-            "compare",
-            "--scenario",
-            "paper-baseline",
-            "--scenario",
-            "paper-optimized",
-            "--static-a",
-            "--static-b",
-            "--seeds",
-            "1:3",
-            "--threads",
-            "1",
-            "--write",
-            "summary",
-            "--quiet",
-            "--out",
-            text(out),
-        ];
-        v.extend_from_slice(more);
-        run(&v)
+        let all = args(&[
+            common::COMPARE_PRESETS,
+            &["--seeds", "1:3", "--threads", "1", "--write", "summary"],
+            more,
+            &["--out", text(out)],
+        ]);
+        run(&all.iter().map(String::as_str).collect::<Vec<_>>())
     };
     let (stopped, whole, broken) = (
         dir.join("cmp-stopped"),

@@ -7,23 +7,12 @@ use std::path::Path;
 
 use common::{json, ok, spurdyn, stderr, temp_dir};
 
-/// The static-TE problem the tests share: the sine load's amplitude of the
-/// optimized design, over three gear sets.
-const AMPLITUDE: &[&str] = &[
-    "optimize",
-    "--static",
-    "--scenario",
-    "paper-optimized",
-    "--vary",
-    "load.torque.amplitude_nm=0:0.4",
-    "--seeds",
-    "1:3",
-    "--verify-seeds",
-    "11:12",
-    "--t-end",
-    "2",
-    "--quiet",
-];
+/// The static-TE problem the tests share (`common::OPTIMIZE_AMPLITUDE`)
+/// over 2 s runs, then `more`.
+fn amplitude<'a>(more: &[&'a str]) -> Vec<&'a str> {
+    let base = with(common::OPTIMIZE_AMPLITUDE, &["--t-end", "2"]);
+    with(&base, more)
+}
 
 fn with<'a>(base: &[&'a str], more: &[&'a str]) -> Vec<&'a str> {
     base.iter().chain(more).copied().collect()
@@ -33,17 +22,14 @@ fn with<'a>(base: &[&'a str], more: &[&'a str]) -> Vec<&'a str> {
 fn a_one_dimensional_optimum_agrees_with_a_fine_sweep() {
     let out = temp_dir("optimize", "sweep-check");
     let o = out.join("optimize");
-    ok(&with(
-        AMPLITUDE,
-        &[
-            "--budget",
-            "30",
-            "--pareto",
-            "max_abs_f2_n",
-            "--out",
-            o.to_str().unwrap(),
-        ],
-    ));
+    ok(&amplitude(&[
+        "--budget",
+        "30",
+        "--pareto",
+        "max_abs_f2_n",
+        "--out",
+        o.to_str().unwrap(),
+    ]));
     let report = json(&o.join("optimize.json"));
     let x: f64 = report["optimum"][0][1].as_str().unwrap().parse().unwrap();
     let best = report["in_sample"]["objective"].as_f64().unwrap();
@@ -198,49 +184,46 @@ fn the_optimum_file_reproduces_the_out_of_sample_objective_bit_for_bit() {
 #[test]
 fn an_interrupted_optimization_resumes_to_the_same_history() {
     let whole = temp_dir("optimize", "whole");
-    ok(&with(
-        AMPLITUDE,
-        &["--budget", "12", "--out", whole.to_str().unwrap()],
-    ));
+    ok(&amplitude(&[
+        "--budget",
+        "12",
+        "--out",
+        whole.to_str().unwrap(),
+    ]));
     let parts = temp_dir("optimize", "parts");
     let p = parts.to_str().unwrap();
-    let o = spurdyn(&with(
-        AMPLITUDE,
-        &["--budget", "12", "--out", p, "--stop-after", "5"],
-    ));
+    let o = spurdyn(&amplitude(&[
+        "--budget",
+        "12",
+        "--out",
+        p,
+        "--stop-after",
+        "5",
+    ]));
     assert!(!o.status.success());
     assert!(stderr(&o).contains("--resume"), "{}", stderr(&o));
     let history = |d: &Path| std::fs::read_to_string(d.join("history.csv")).unwrap();
     assert_eq!(history(&parts).lines().count(), 1 + 5);
-    ok(&with(
-        AMPLITUDE,
-        &["--budget", "12", "--out", p, "--resume"],
-    ));
+    ok(&amplitude(&["--budget", "12", "--out", p, "--resume"]));
     assert_eq!(history(&parts), history(&whole));
     assert_eq!(
         json(&parts.join("optimize.json"))["optimum"],
         json(&whole.join("optimize.json"))["optimum"]
     );
     // Another problem in the same directory is refused.
-    let e = spurdyn(&with(
-        AMPLITUDE,
-        &["--budget", "13", "--out", p, "--resume"],
-    ));
+    let e = spurdyn(&amplitude(&["--budget", "13", "--out", p, "--resume"]));
     assert!(
         stderr(&e).contains("another optimization"),
         "{}",
         stderr(&e)
     );
     // Bad arguments name themselves.
-    let e = spurdyn(&with(
-        AMPLITUDE,
-        &["--vary", "pair2.grade=4,17", "--out", p],
-    ));
+    let e = spurdyn(&amplitude(&["--vary", "pair2.grade=4,17", "--out", p]));
     assert!(
         stderr(&e).contains("--vary pair2.grade=17"),
         "{}",
         stderr(&e)
     );
-    let e = spurdyn(&with(AMPLITUDE, &["--verify-seeds", "2:3", "--out", p]));
+    let e = spurdyn(&amplitude(&["--verify-seeds", "2:3", "--out", p]));
     assert!(stderr(&e).contains("--verify-seeds"), "{}", stderr(&e));
 }

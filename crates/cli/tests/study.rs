@@ -141,39 +141,15 @@ fn constructed(out: &Path) -> String {
     let file = out.with_extension("toml");
     std::fs::write(
         &file,
-        r#"
+        format!(
+            r#"
 title = "claims true and false by construction"
 seeds = 3
 t_end_s = 1.5
 [quick]
 seeds = 2
 t_end_s = 1.5
-[[case]]
-id = "errors-on"
-label = "all errors"
-static = true
-[[case]]
-id = "errors-off"
-label = "no errors"
-static = true
-set = ["pair1.profile_error_scale=0.01", "pair1.index_error_scale=0.01", "pair2.profile_error_scale=0.01", "pair2.index_error_scale=0.01"]
-[[figure]]
-id = "f1"
-name = "on-off"
-title = "errors on and off"
-kind = "time"
-units = ["errors-off", "errors-on"]
-[[claim]]
-id = "true"
-statement = "errors raise the static TE"
-figure = "f1"
-reason = "by construction"
-[[claim.test]]
-kind = "paired"
-a = "errors-off"
-b = "errors-on"
-metric = "lte_pp_rad"
-expect = "higher"
+{}
 [[claim]]
 id = "false"
 statement = "errors raise the static TE by more than a million per cent"
@@ -198,6 +174,8 @@ b = "errors-on"
 metric = "lte_pp_rad"
 expect = "lower"
 "#,
+            common::ERRORS_ON_OFF
+        ),
     )
     .unwrap();
     file.display().to_string()
