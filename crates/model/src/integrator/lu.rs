@@ -87,9 +87,19 @@ pub fn factor_leading<const N: usize>(
 /// The transpose of a row-major factorisation with the diagonal inverted: the
 /// column-major layout [`solve`] reads.
 pub fn to_columns<const N: usize>(rows: &[[f64; N]; N]) -> [[f64; N]; N] {
-    std::array::from_fn(|c| {
-        std::array::from_fn(|r| if r == c { 1.0 / rows[r][c] } else { rows[r][c] })
-    })
+    let mut columns = [[0.0; N]; N];
+    columns_into(rows, &mut columns);
+    columns
+}
+
+/// [`to_columns`] into `columns`, which it overwrites (no copy of the
+/// result).
+pub fn columns_into<const N: usize>(rows: &[[f64; N]; N], columns: &mut [[f64; N]; N]) {
+    for (c, column) in columns.iter_mut().enumerate() {
+        for (r, x) in column.iter_mut().enumerate() {
+            *x = if r == c { 1.0 / rows[r][c] } else { rows[r][c] };
+        }
+    }
 }
 
 /// Solves `LU x = b` in place for a factorisation from [`factor`] stored by

@@ -30,7 +30,7 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use serde_with::serde_as;
 
-use super::lu::{factor_leading, leading_block, solve_leading, to_columns};
+use super::lu::{columns_into, factor_leading, leading_block, solve_leading};
 use super::{Dynamics, IntegrationError, Stats, Switching, Track};
 
 /// A system whose Jacobian is known and whose states split into positions,
@@ -129,6 +129,23 @@ impl<const P: usize, const V: usize> Factorization<P, V> {
         h: f64,
         t: f64,
     ) -> Result<Self, IntegrationError> {
+        let mut f = Self::EMPTY;
+        f.factor::<N, S>(jacobian, h, t)?;
+        Ok(f)
+    }
+
+    /// Makes this W for step `h` in place (see [`Factorization::new`]): the
+    /// integrator refactorises tens of thousands of times a run, and a
+    /// factorisation is 5 kB for the drive, which building it by value
+    /// would copy each time.
+    fn factor<const N: usize, S: SecondOrder<N, P, V>>(
+        &mut self,
+        jacobian: &[f64],
+        h: f64,
+        t: f64,
+    ) -> Result<(), IntegrationError> {
+        // Not a factorisation of any step until it is whole.
+        self.h = None;
         let (positions, rates) = (S::POSITIONS, S::RATES);
         let gh = GAMMA * h;
         let jac = |r: usize, c: usize| jacobian[r * N + c];
@@ -138,17 +155,23 @@ impl<const P: usize, const V: usize> Factorization<P, V> {
                 .all(|&r| positions.iter().all(|&c| jac(r, c) == 0.0)),
             "positions depend only on rates"
         );
-        let gh_k: [[f64; V]; P] =
-            std::array::from_fn(|p| std::array::from_fn(|v| gh * jac(rates[v], positions[p])));
-        let gh_s: [[f64; P]; V] =
-            std::array::from_fn(|v| std::array::from_fn(|p| gh * jac(positions[p], rates[v])));
+        for (p, column) in self.gh_k.iter_mut().enumerate() {
+            for (v, k) in column.iter_mut().enumerate() {
+                *k = gh * jac(rates[v], positions[p]);
+            }
+        }
+        for (v, column) in self.gh_s.iter_mut().enumerate() {
+            for (p, s) in column.iter_mut().enumerate() {
+                *s = gh * jac(positions[p], rates[v]);
+            }
+        }
         let mut reduced: [[f64; V]; V] = std::array::from_fn(|r| {
             std::array::from_fn(|c| f64::from(u8::from(r == c)) - gh * jac(rates[r], rates[c]))
         });
         // Minus gh K gh S; for the drive, S holds little more than the
         // kinematic ones.
-        for (c, s_column) in gh_s.iter().enumerate() {
-            for (k_column, &s) in gh_k.iter().zip(s_column) {
+        for (c, s_column) in self.gh_s.iter().enumerate() {
+            for (k_column, &s) in self.gh_k.iter().zip(s_column) {
                 if s != 0.0 {
                     for (row, k) in reduced.iter_mut().zip(k_column) {
                         row[c] -= k * s;
@@ -156,19 +179,13 @@ impl<const P: usize, const V: usize> Factorization<P, V> {
                 }
             }
         }
-        let mut pivot = [0usize; V];
-        let split = leading_block(&reduced);
-        if !factor_leading(&mut reduced, &mut pivot, split) {
+        self.split = leading_block(&reduced);
+        if !factor_leading(&mut reduced, &mut self.pivot, self.split) {
             return Err(IntegrationError::Singular { t });
         }
-        Ok(Self {
-            h: Some(h),
-            lu: to_columns(&reduced),
-            split,
-            pivot,
-            gh_k,
-            gh_s,
-        })
+        columns_into(&reduced, &mut self.lu);
+        self.h = Some(h);
+        Ok(())
     }
 
     /// Solves W x = b in place for a system laid out as `S` says.
@@ -348,8 +365,7 @@ where
             self.jacobian_age = 0;
             self.jacobian_branch = self.track.branch;
             self.track.stats.jacobians += 1;
-            self.factorizations[self.current] =
-                Factorization::new::<N, S>(&self.jacobian, h, self.t)?;
+            self.factorizations[self.current].factor::<N, S>(&self.jacobian, h, self.t)?;
             // Emptied whole, so that a restored state's empty slot can be
             // checked to hold nothing (`check`).
             self.factorizations[1 - self.current] = Factorization::EMPTY;
@@ -358,8 +374,7 @@ where
             // The other one becomes current, refactorised unless it is for `h`.
             self.current = 1 - self.current;
             if Some(h) != self.factorizations[self.current].h {
-                self.factorizations[self.current] =
-                    Factorization::new::<N, S>(&self.jacobian, h, self.t)?;
+                self.factorizations[self.current].factor::<N, S>(&self.jacobian, h, self.t)?;
                 self.track.stats.factorizations += 1;
             }
         }
