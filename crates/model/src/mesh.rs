@@ -445,7 +445,29 @@ impl MeshModel {
         delta: Sides<f64>,
         delta_rate: Sides<f64>,
     ) -> MeshForce {
-        let Sides { drive, back } = self.springs(pos, delta);
+        self.force_of(self.springs(pos, delta), delta_rate)
+    }
+
+    /// The mesh force and the branch at the same point, from one evaluation
+    /// of the springs (an integrator needs both at a step's end).
+    #[inline]
+    pub fn force_and_branch(
+        &self,
+        pos: Sides<MeshPosition>,
+        delta: Sides<f64>,
+        delta_rate: Sides<f64>,
+    ) -> (MeshForce, Branch) {
+        let springs = self.springs(pos, delta);
+        (
+            self.force_of(springs, delta_rate),
+            self.branch_of(pos, springs),
+        )
+    }
+
+    /// The force of the sides' springs with their damping at `delta_rate`.
+    #[inline]
+    fn force_of(&self, springs: Sides<Spring>, delta_rate: Sides<f64>) -> MeshForce {
+        let Sides { drive, back } = springs;
         let drive_force = combine(
             drive.force,
             self.damping(drive.stiffness) * delta_rate.drive,
@@ -504,6 +526,12 @@ impl MeshModel {
     /// The branch of the force law at `pos` and `delta`.
     #[inline]
     pub fn branch(&self, pos: Sides<MeshPosition>, delta: Sides<f64>) -> Branch {
+        self.branch_of(pos, self.springs(pos, delta))
+    }
+
+    /// The branch at `pos` with the sides' springs there.
+    #[inline]
+    fn branch_of(&self, pos: Sides<MeshPosition>, springs: Sides<Spring>) -> Branch {
         let stretch = |p: MeshPosition| {
             let inside = self
                 .breakpoints
@@ -512,7 +540,6 @@ impl MeshModel {
                 .count() as i64;
             p.cycle * self.breakpoints.len() as i64 + inside
         };
-        let springs = self.springs(pos, delta);
         Branch {
             stretch: stretch(pos.drive),
             back_stretch: if springs.back.pressing == 0 {

@@ -143,3 +143,27 @@ fn positions_depend_only_on_rates_in_every_drive_mode() {
         }
     }
 }
+
+/// The derivative and the branch from one evaluation of the springs (what
+/// the fast integrator takes at a step's end) are, bit for bit, the
+/// derivative and the branch taken apart: along a rattling run, at every
+/// millisecond, every contact state included.
+#[test]
+fn the_derivative_with_its_branch_is_the_two_apart() {
+    let p = params("paper-baseline", &[]);
+    let mut sim = spurdyn_model::Simulation::new(p.clone(), spurdyn_model::IntegratorKind::Fast);
+    let mut contacts = std::collections::BTreeSet::new();
+    for k in 1..=2000 {
+        sim.advance_to(k as f64 * 1e-3).unwrap();
+        let y = *sim.state_vector();
+        let inputs = Inputs::nominal(&p);
+        let (mut apart, mut together) =
+            ([0.0; spurdyn_model::STATES], [0.0; spurdyn_model::STATES]);
+        p.derivative(sim.time(), &y, &inputs, &mut apart);
+        let (_, branches) = p.derivative_and_branches(sim.time(), &y, &inputs, &mut together);
+        assert_eq!(apart.map(f64::to_bits), together.map(f64::to_bits));
+        assert_eq!(branches, p.branches(&y));
+        contacts.extend(branches.map(|b| b.contact()));
+    }
+    assert!(contacts.len() >= 3, "{contacts:?}");
+}

@@ -83,6 +83,20 @@ pub trait Dynamics<const N: usize> {
 
     /// Absolute tolerance of each state at tolerance scale 1.
     fn absolute_tolerances(&self) -> [f64; N];
+
+    /// [`Dynamics::derivative`] and the branch at `y`: a step's end needs
+    /// both, and a system whose branch comes out of its right-hand side
+    /// gives them from one evaluation. By default, the two apart.
+    fn derivative_and_branch(
+        &self,
+        t: f64,
+        y: &[f64; N],
+        inputs: &Self::Inputs,
+        dy: &mut [f64; N],
+    ) -> <Self::Switching as Switching<N>>::Branch {
+        self.derivative(t, y, inputs, dy);
+        self.switching().branch(y)
+    }
 }
 
 /// Width in time of the bracket a branch change is located to (s).

@@ -252,10 +252,12 @@ pub struct Ros2<const N: usize, const P: usize, const V: usize, I, B> {
     fine_until: f64,
 }
 
-/// One trial step: the state at its end, the derivative there.
-struct Trial<const N: usize> {
+/// One trial step: the state at its end, the derivative and the branch
+/// there.
+struct Trial<const N: usize, B> {
     y: [f64; N],
     f: [f64; N],
+    branch: B,
 }
 
 impl<const N: usize, const P: usize, const V: usize, I, B> Ros2<N, P, V, I, B>
@@ -382,11 +384,11 @@ where
     }
 
     /// One step of size `h` from the current point.
-    fn trial<S: SecondOrder<N, P, V, Inputs = I>>(
-        &mut self,
-        system: &S,
-        h: f64,
-    ) -> Result<Trial<N>, IntegrationError> {
+    fn trial<S>(&mut self, system: &S, h: f64) -> Result<Trial<N, B>, IntegrationError>
+    where
+        S: SecondOrder<N, P, V, Inputs = I>,
+        S::Switching: Switching<N, Branch = B>,
+    {
         self.prepare(system, h)?;
         let mut k1 = self.f;
         let w = &self.factorizations[self.current];
@@ -406,12 +408,12 @@ where
             y[i] = self.y[i] + h * (1.5 * k1[i] + 0.5 * k2[i]);
         }
         let mut f = [0.0; N];
-        system.derivative(self.t + h, &y, &self.inputs, &mut f);
+        let branch = system.derivative_and_branch(self.t + h, &y, &self.inputs, &mut f);
         self.track.stats.rhs_evaluations += 2;
         if !y.iter().all(|v| v.is_finite()) {
             return Err(IntegrationError::NonFinite { t: self.t });
         }
-        Ok(Trial { y, f })
+        Ok(Trial { y, f, branch })
     }
 
     /// Integrates to `t_target` with `inputs` held.
@@ -456,30 +458,23 @@ where
                     h00 * y0[i] + h10 * h * f0[i] + h01 * trial.y[i] + h11 * h * trial.f[i]
                 })
             };
-            let end = switching.branch(&trial.y);
-            if let Some(fraction) = self.track.first_change(switching, h, end, hermite) {
+            if let Some(fraction) = self.track.first_change(switching, h, trial.branch, hermite) {
                 self.track.stats.events += 1;
                 if fraction < 1.0 {
                     // Redo the step to end just past the first branch change.
                     let short = self.trial(system, fraction * h)?;
-                    let end = switching.branch(&short.y);
-                    self.commit(switching, fraction * h, short, end);
+                    self.commit(switching, fraction * h, short);
                     continue;
                 }
             }
-            self.commit(switching, h, trial, end);
+            self.commit(switching, h, trial);
         }
         Ok(())
     }
 
-    /// Takes a step of length `h` to `trial`, ending on `branch`.
-    fn commit<S: Switching<N, Branch = B>>(
-        &mut self,
-        switching: &S,
-        h: f64,
-        trial: Trial<N>,
-        branch: B,
-    ) {
+    /// Takes a step of length `h` to `trial`.
+    fn commit<S: Switching<N, Branch = B>>(&mut self, switching: &S, h: f64, trial: Trial<N, B>) {
+        let branch = trial.branch;
         self.t += h;
         self.y = trial.y;
         self.f = trial.f;

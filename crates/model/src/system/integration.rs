@@ -74,6 +74,16 @@ impl Dynamics<STATES> for DriveParams {
         DriveParams::derivative(self, t, y, inputs, dy);
     }
 
+    fn derivative_and_branch(
+        &self,
+        t: f64,
+        y: &State,
+        inputs: &Inputs,
+        dy: &mut State,
+    ) -> [Branch; 2] {
+        self.derivative_and_branches(t, y, inputs, dy).1
+    }
+
     fn absolute_tolerances(&self) -> State {
         use crate::layout::{ACROSS, ALONG, Q, SERVO, THETA0, rate};
         let mut atol = [0.0; STATES];

@@ -129,6 +129,50 @@ impl DriveParams {
     /// allocation-free. Time enters only through a load law given in it.
     #[inline]
     pub fn derivative(&self, t: f64, y: &State, inputs: &Inputs, dy: &mut State) -> Observation {
+        let (positions, approach, rates) = (
+            self.positions(y),
+            self.approaches(y),
+            self.approach_rates(y),
+        );
+        let meshes = [0, 1].map(|m| self.meshes[m].force(positions[m], approach[m], rates[m]));
+        self.motion(t, y, inputs, meshes, dy)
+    }
+
+    /// [`DriveParams::derivative`] and the branch at `y`
+    /// ([`DriveParams::branches`]) from one evaluation of each mesh's
+    /// springs: what an integrator needs at a step's end.
+    #[inline]
+    pub fn derivative_and_branches(
+        &self,
+        t: f64,
+        y: &State,
+        inputs: &Inputs,
+        dy: &mut State,
+    ) -> (Observation, [Branch; 2]) {
+        let (positions, approach, rates) = (
+            self.positions(y),
+            self.approaches(y),
+            self.approach_rates(y),
+        );
+        let both =
+            [0, 1].map(|m| self.meshes[m].force_and_branch(positions[m], approach[m], rates[m]));
+        let meshes = both.map(|(force, _)| force);
+        (
+            self.motion(t, y, inputs, meshes, dy),
+            both.map(|(_, branch)| branch),
+        )
+    }
+
+    /// The derivative given the two mesh forces at `y`.
+    #[inline]
+    fn motion(
+        &self,
+        t: f64,
+        y: &State,
+        inputs: &Inputs,
+        meshes: [MeshForce; 2],
+        dy: &mut State,
+    ) -> Observation {
         let rb = &self.base_radius;
         let j = &self.inertia;
         let [i1, _, i] = self.ratios;
@@ -138,14 +182,6 @@ impl DriveParams {
         let t1 = -s1.stiffness * y[q1] - s1.damping * v[q1];
         let t2 = s2.stiffness * (y[q2] - y[q3]) + s2.damping * (v[q2] - v[q3]);
         let t3 = s3.stiffness * (y[q4] - y[q5]) + s3.damping * (v[q4] - v[q5]);
-
-        let positions = self.positions(y);
-        let approach = self.approaches(y);
-        let rates = self.approach_rates(y);
-        let meshes = [
-            self.meshes[0].force(positions[0], approach[0], rates[0]),
-            self.meshes[1].force(positions[1], approach[1], rates[1]),
-        ];
         let (f1, f2) = (meshes[0].force, meshes[1].force);
 
         let m5 = self.load.torque(y[THETA0], t, inputs.load_torque);
