@@ -373,7 +373,6 @@ pub fn run(args: &CompareArgs) -> Result<String, String> {
     for ((name, scenario, _), manifest) in sides.into_iter().zip(&manifests) {
         integrators.push(manifest.integrator.clone());
         let dir = args.out.join(name);
-        let lock = crate::outdir::take(&dir, Owner::Batch(Kind::Montecarlo), args.force)?;
         // A side not started when the comparison was interrupted starts now.
         let execution = Execution {
             threads: args.threads,
@@ -382,6 +381,7 @@ pub fn run(args: &CompareArgs) -> Result<String, String> {
             quiet: args.quiet,
             stop_after: args.stop_after,
         };
+        let lock = crate::outdir::take_batch(manifest, &dir, &execution)?;
         let side_rows = batch::run(manifest, &lock, execution)?;
         report.push_str(&format!(
             "{name} ({scenario}): {}\n",

@@ -96,7 +96,7 @@ pub fn run(args: &MergeArgs) -> Result<String, String> {
     // The merged directory is a batch directory like any other: locked for
     // the whole merge, and never another batch's.
     let _lock = crate::outdir::take(&args.out, Owner::Batch(whole.kind), false)?;
-    crate::batch::claim(&whole, &args.out, false).map_err(|_| {
+    crate::outdir::claim(&whole, &args.out, false).map_err(|_| {
         format!(
             "--out {}: holds another batch or other files; merge into an empty directory (or one holding this same merged batch)",
             args.out.display()

@@ -8,8 +8,14 @@
 
 use std::path::Path;
 
+use crate::batch::Execution;
 use crate::batch::lock::{self, DirLock};
 use crate::batch::manifest::{self, Kind, Manifest};
+
+/// An optimization's first file, what `--resume` must find unchanged.
+pub const OPTIMIZATION_SETUP: &str = "optimize-setup.json";
+/// An optimization's report, what a study reads back.
+pub const OPTIMIZATION_REPORT: &str = "optimize.json";
 
 /// The kinds of result directory.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -43,7 +49,7 @@ impl Owner {
             // An unreadable manifest is still a batch's.
             return Some(Owner::Batch(Kind::Sweep));
         }
-        if dir.join(crate::optimize::SETUP).exists() {
+        if dir.join(OPTIMIZATION_SETUP).exists() {
             return Some(Owner::Optimization);
         }
         let side = |s: &str| dir.join(s).join(manifest::FILE).exists();
@@ -75,8 +81,8 @@ const WRITTEN: &[&str] = &[
     "verify-reference.json",
     "optimize",
     // Optimizations.
-    crate::optimize::SETUP,
-    crate::optimize::REPORT,
+    OPTIMIZATION_SETUP,
+    OPTIMIZATION_REPORT,
     "history.csv",
     "optimum.toml",
     "convergence.png",
@@ -171,6 +177,38 @@ pub fn take(dir: &Path, owner: Owner, force: bool) -> Result<DirLock, String> {
     ))
 }
 
+/// Takes `dir` for the batch `manifest` ([`take`]) and, unless resuming,
+/// makes it this batch's ([`claim`]).
+pub fn take_batch(
+    manifest: &Manifest,
+    dir: &Path,
+    execution: &Execution,
+) -> Result<DirLock, String> {
+    let lock = take(dir, Owner::Batch(manifest.kind), execution.force)?;
+    if !execution.resume {
+        claim(manifest, dir, execution.force)?;
+    }
+    Ok(lock)
+}
+
+/// Makes `dir` (taken with [`take`]) the batch `manifest`'s: an empty
+/// directory or one of the same batch is used as it is; another batch of
+/// its kind is refused unless `force`, which deletes spurdyn's files first.
+pub fn claim(manifest: &Manifest, dir: &Path, force: bool) -> Result<(), String> {
+    let empty = entries(dir)?.is_empty();
+    if empty || Manifest::read(dir).is_ok_and(|m| m == *manifest) {
+        return Ok(());
+    }
+    if force {
+        return clear(dir);
+    }
+    Err(format!(
+        "--out {} already holds another batch (its {} differs): use --resume to continue the same batch, --force to delete the old batch's files first, or a new --out",
+        dir.display(),
+        manifest::FILE,
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -205,7 +243,7 @@ mod tests {
         // Files of nobody's are refused by name.
         let e = take(&dir, Owner::Batch(Kind::Sweep), false).unwrap_err();
         assert!(e.contains("notes.txt"), "{e}");
-        std::fs::write(dir.join(crate::optimize::SETUP), "{}").unwrap();
+        std::fs::write(dir.join(OPTIMIZATION_SETUP), "{}").unwrap();
         assert_eq!(Owner::of(&dir), Some(Owner::Optimization));
     }
 }

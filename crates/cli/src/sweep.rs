@@ -11,7 +11,6 @@ use crate::ScenarioArgs;
 use crate::batch::manifest::{Case, Kind, Manifest, Shard, case_id};
 use crate::batch::rows::{METRICS, Row, is_metric};
 use crate::batch::{self, Execution};
-use crate::outdir::Owner;
 use crate::run::{DynamicArgs, Write};
 
 /// The batch options shared by `sweep` and `montecarlo`.
@@ -79,7 +78,7 @@ impl BatchArgs {
     ) -> Result<String, String> {
         let execution = self.execution()?;
         batch::check(manifest).map_err(|e| format!("{option}: {e}"))?;
-        let lock = crate::outdir::take(&self.out, Owner::Batch(manifest.kind), execution.force)?;
+        let lock = crate::outdir::take_batch(manifest, &self.out, &execution)?;
         let rows = batch::run(manifest, &lock, execution)?;
         finish(manifest, &rows, &self.out)
     }

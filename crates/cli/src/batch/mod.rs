@@ -175,27 +175,6 @@ fn design_of(manifest: &Manifest, case: &Case) -> String {
         .join("\n")
 }
 
-/// Makes `dir` (taken with [`crate::outdir::take`]) this batch's: an empty
-/// directory or one of the same batch is used as it is; another batch of
-/// its kind is refused unless `force`, which deletes spurdyn's files first.
-pub fn claim(manifest: &Manifest, dir: &Path, force: bool) -> Result<(), String> {
-    let empty = std::fs::read_dir(dir)
-        .map_err(|e| crate::atomic::io_error("cannot read --out", dir, &e))?
-        .flatten()
-        .all(|e| e.file_name() == lock::FILE);
-    if empty || Manifest::read(dir).is_ok_and(|m| m == *manifest) {
-        return Ok(());
-    }
-    if force {
-        return crate::outdir::clear(dir);
-    }
-    Err(format!(
-        "--out {} already holds another batch (its {} differs): use --resume to continue the same batch, --force to delete the old batch's files first, or a new --out",
-        dir.display(),
-        manifest::FILE,
-    ))
-}
-
 /// Runs `work` on a pool of `threads` workers (`--threads`), or on rayon's
 /// global pool (all cores) when `None`.
 pub fn on_threads<T: Send>(
@@ -237,15 +216,12 @@ pub fn continue_with(resuming: bool) -> String {
 }
 
 /// Runs `manifest` (this shard of it, checked with [`check`]) into the
-/// directory `lock` holds; returns the rows of the shard's cases, sorted.
+/// directory `lock` holds (taken for it: `outdir::take_batch`); returns the rows of the shard's cases, sorted.
 /// The rows file is complete and sorted afterwards. `--resume` keeps the
 /// finished runs and runs the missing and the failed ones.
 pub fn run(manifest: &Manifest, lock: &DirLock, execution: Execution) -> Result<Vec<Row>, String> {
     let dir = lock.dir();
     catch_ctrl_c()?;
-    if !execution.resume {
-        claim(manifest, dir, execution.force)?;
-    }
     let mine = manifest.shard_cases();
     let file = RowFile::new(dir, manifest);
     let done = if execution.resume {

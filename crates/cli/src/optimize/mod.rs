@@ -121,8 +121,7 @@ struct Setup {
     t_end: Option<f64>,
 }
 
-pub const SETUP: &str = "optimize-setup.json";
-pub const REPORT: &str = "optimize.json";
+pub use crate::outdir::{OPTIMIZATION_REPORT as REPORT, OPTIMIZATION_SETUP as SETUP};
 const HISTORY: &str = "history.csv";
 
 /// Parses one `--vary`.

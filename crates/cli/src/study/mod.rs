@@ -24,7 +24,6 @@ use clap::Args;
 use crate::batch::manifest::{Case, Kind, Manifest, Own, Shard};
 use crate::batch::rows::Row;
 use crate::batch::{self, Execution};
-use crate::outdir::Owner;
 use crate::run::{Integrator, Write};
 use file::{FigureKind, StudyFile, TestSpec, sweep_unit};
 
@@ -343,7 +342,7 @@ pub fn run(args: &StudyArgs) -> Result<String, String> {
     };
     // Held until the report is written: a second study on this --out is
     // refused until then, not only while the runs run.
-    let lock = crate::outdir::take(out, Owner::Batch(Kind::Study), args.force)?;
+    let lock = crate::outdir::take_batch(&manifest, out, &execution)?;
     let rows = batch::run(&manifest, &lock, execution)?;
     let mut report = finish(&manifest, &rows, out)?;
     if args.verify_reference > 0 {

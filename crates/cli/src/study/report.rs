@@ -693,11 +693,7 @@ pub fn verify_reference(
         resume: execution.resume && vdir.join(crate::batch::manifest::FILE).is_file(),
         ..execution
     };
-    let lock = crate::outdir::take(
-        &vdir,
-        crate::outdir::Owner::Batch(verify.kind),
-        execution.force,
-    )?;
+    let lock = crate::outdir::take_batch(&verify, &vdir, &execution)?;
     let vrows = batch::run(&verify, &lock, execution)?;
     batch::failures(&vrows).map_err(|e| format!("--verify-reference: {e}"))?;
     let reference = Results::new(&plan, &vrows);
