@@ -24,7 +24,7 @@ use crate::plot::Scale;
 /// Integrator choice on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Integrator {
-    /// Two-stage Rosenbrock (ROS2), steps up to 100 us over the stiff modes.
+    /// Two-stage Rosenbrock (ROS2), steps up to 50 us over the stiff modes.
     Fast,
     /// Adaptive Dormand-Prince 5(4) with event location.
     Reference,

@@ -22,7 +22,7 @@ pub enum IntegratorKind {
         /// Tolerance multiplier.
         tolerance_scale: f64,
     },
-    /// Two-stage Rosenbrock (ROS2), steps up to 100 us over the stiff modes.
+    /// Two-stage Rosenbrock (ROS2), steps up to 50 us over the stiff modes.
     Fast,
 }
 

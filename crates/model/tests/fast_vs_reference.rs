@@ -21,8 +21,8 @@ fn lte(preset: &str, kind: IntegratorKind, t_end: f64) -> Vec<(f64, f64)> {
 #[test]
 fn fast_agrees_with_reference_on_lte_to_half_a_percent_of_peak_to_peak() {
     // From 0.1 s to 0.6 s both presets' LTE histories agree to 0.5 % of their
-    // peak-to-peak at every sample (measured on the two-sided mesh: 0.14 %
-    // and 0.11 %). Later the rattling response amplifies any perturbation:
+    // peak-to-peak at every sample (measured on the two-sided mesh with 50 us
+    // coarse steps: at most 0.10 % for both). Later the rattling response amplifies any perturbation:
     // by 0.7-1 s the fast run is 0.4-0.9 % away (the reference at a tenth of
     // its tolerances 0.02-0.11 %), so histories are compared only where they
     // are determined and the rest in distribution (`cargo xtask accuracy`).

@@ -304,7 +304,9 @@ impl CoSimModel for DriveFmu {
     /// fast integrator's coupled block takes the cross-LOA bearings).
     /// 3: the integrators track each contact's settled state (debounced
     /// contact changes).
-    const STATE_VERSION: u32 = 3;
+    /// 4: the fast integrator's coarse step is 50 us (a state saved with
+    /// 100 us steps would continue under another policy).
+    const STATE_VERSION: u32 = 4;
     type State = DriveState;
 
     fn info() -> ModelInfo {

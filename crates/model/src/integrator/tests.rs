@@ -160,9 +160,10 @@ fn an_undamped_oscillator_keeps_its_energy_or_loses_it_by_the_stability_function
     assert!(loose < 1e-4, "{loose:e}");
     assert!(tight < loose / 100.0, "{tight:e} vs {loose:e}");
     // ROS2 damps the mode by |R(i omega h)| per step, exactly as its
-    // stability function says; at 1e-4 s (the drive's coarse step) the
-    // 1.3 kHz mode loses most of its energy within a few steps.
-    for (h, steps) in [(1e-4, 5), (5e-6, 200), (1e-6, 1000)] {
+    // stability function says; at 1e-4 s (the drive's coarse step before
+    // issue 29) the 1.3 kHz mode loses most of its energy within a few
+    // steps, at 5e-5 s (the drive's now) much less.
+    for (h, steps) in [(1e-4, 5), (5e-5, 10), (5e-6, 200), (1e-6, 1000)] {
         let mut r = Ros2::<2, 1, 1, (), ()>::new(&o, 0.0, [1.0, 0.0], (), fixed(h));
         r.advance_to(&o, h * f64::from(steps), ()).unwrap();
         let (re, im) = stability(0.0, o.omega * h);
@@ -174,10 +175,16 @@ fn an_undamped_oscillator_keeps_its_energy_or_loses_it_by_the_stability_function
         );
         assert!(got < 1.0, "an L-stable method never gains energy here");
     }
-    // At the coarse step the ringing is gone after 5 steps: the numerical
-    // damping the fine steps exist to avoid.
-    let (re, im) = stability(0.0, o.omega * 1e-4);
-    assert!((re * re + im * im).powi(5) < 0.1);
+    // At 1e-4 s the ringing is gone after 5 steps (a numerical damping
+    // ratio of 0.35, five times the meshes' 0.07: the damping the fine steps
+    // exist to avoid, and what halving the coarse step cut); over the same
+    // 0.5 ms at 5e-5 s, 32 % of the energy is left (a ratio of 0.14).
+    let kept = |h: f64, steps: i32| {
+        let (re, im) = stability(0.0, o.omega * h);
+        (re * re + im * im).powi(steps)
+    };
+    assert!(kept(1e-4, 5) < 0.06);
+    assert!((0.3..0.35).contains(&kept(5e-5, 10)), "{}", kept(5e-5, 10));
 }
 
 /// `y' = A y` with eigenvalues -1 and -1e6: `A = T diag(-1, -1e6) T^-1`,

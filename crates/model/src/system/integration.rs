@@ -143,10 +143,17 @@ pub const DRIVE_STEPS: Steps = Steps {
     ring: RING_TIME,
 };
 
-/// Largest step (s): 10 steps per millisecond of output, 90 per mesh period of
-/// pair 1 at the nominal speed. Measured against the reference (BENCHMARKS.md):
-/// 2e-4 moves the paper-optimized LTE RMS by 6 %, 1e-4 by under 0.1 %.
-pub const MAX_STEP: f64 = 1e-4;
+/// Largest step (s): 20 steps per millisecond of output. What sets it is the
+/// numerical damping ROS2 adds to the modes it resolves: the output wheel's
+/// 0.8 kHz mode and its bearing's 1.5 kHz modes, where pair 2 rattles under
+/// a torque drive, take a damping ratio of 0.19 and 0.39 from 100 us steps
+/// (on top of the meshes' 0.07), 0.05 and 0.18 from 50 us ones. Measured
+/// over 16 gear sets against the reference (BENCHMARKS.md, issue 29): at
+/// 1e-4 the torque-driven LTE p-p was 2.6 % low and pair 2 on its drive
+/// flank 6 points too often; at 5e-5 the p-p, RMS and spectral lines agree
+/// (paired intervals hold 0) for 1.2 times the CPU of a speed-servo run;
+/// 2.5e-5 gains little more for 1.8 times.
+pub const MAX_STEP: f64 = 5e-5;
 /// Step while the drive rings after a tooth pair touches or leaves a flank (s):
 /// resolving the impact keeps its restitution, which L-stable coarse steps
 /// would damp to a fully plastic one and so change the rattling that follows.
