@@ -155,6 +155,24 @@ fn study_report(options: &[String]) -> Result<(), String> {
             }
         }
     }
+    // The README's optimizer figures are the wider optimization's: copied
+    // here, so that they move with the study that makes them.
+    let wider = from.join("optimize/wider");
+    if wider.is_dir() {
+        for (name, image) in [
+            ("convergence.png", "optimize-convergence.png"),
+            ("lte.png", "optimize-lte.png"),
+            ("spectrum.png", "optimize-spectrum.png"),
+        ] {
+            let image = root().join("docs/images").join(image);
+            std::fs::copy(wider.join(name), &image).map_err(|e| {
+                format!(
+                    "cannot copy optimize/wider/{name} to {}: {e}",
+                    image.display()
+                )
+            })?;
+        }
+    }
     eprintln!("xtask: wrote {}", to.display());
     Ok(())
 }
