@@ -135,14 +135,16 @@ pub struct Paired {
     pub diff: f64,
     /// Sample standard deviation of the paired differences.
     pub diff_std: f64,
-    /// `diff` in per cent of A's mean.
+    /// `diff` in per cent of |A's mean|, so that a fall reads negative
+    /// whatever the sign of the metric (the LTE's mean is negative).
     pub diff_pct: f64,
-    /// B's mean over A's (the DTE/STE p-p ratio when A is static).
-    pub ratio: f64,
+    /// B's mean over A's (the DTE/STE p-p ratio when A is static); not the
+    /// geometric mean of per-seed ratios a study's `ratio` rule decides on.
+    pub ratio_of_means: f64,
     /// 95 % confidence interval of the mean difference (Student t, n - 1
     /// degrees of freedom).
     pub ci95: [f64; 2],
-    /// The interval in per cent of A's mean.
+    /// The interval in per cent of |A's mean|.
     pub ci95_pct: [f64; 2],
     /// Pearson correlation of A's and B's values over the seeds (NaN when
     /// either does not vary).
@@ -197,7 +199,7 @@ pub fn paired(a: &[f64], b: &[f64]) -> Option<Paired> {
         (mean_std(a), mean_std(b), mean_std(&d));
     let half = t95(n - 1) * diff_std / (n as f64).sqrt();
     let ci95 = [diff - half, diff + half];
-    let pct = |x: f64| 100.0 * x / mean_a;
+    let pct = |x: f64| 100.0 * x / mean_a.abs();
     let covariance = a
         .iter()
         .zip(b)
@@ -220,7 +222,7 @@ pub fn paired(a: &[f64], b: &[f64]) -> Option<Paired> {
         diff,
         diff_std,
         diff_pct: pct(diff),
-        ratio: mean_b / mean_a,
+        ratio_of_means: mean_b / mean_a,
         ci95,
         ci95_pct: ci95.map(pct),
         correlation: covariance / (std_a * std_b),
@@ -424,7 +426,7 @@ pub fn run(args: &CompareArgs) -> Result<String, String> {
     let write = |file: &str, text: String| crate::atomic::write(&args.out.join(file), text);
     write("compare.json", crate::to_json(&json)? + "\n")?;
     let mut csv = String::from(
-        "metric,n,mean_a,std_a,mean_b,std_b,diff,diff_pct,ratio,ci95_low,ci95_high,correlation,verdict\n",
+        "metric,n,mean_a,std_a,mean_b,std_b,diff,diff_pct,ratio_of_means,ci95_low,ci95_high,correlation,verdict\n",
     );
     for (m, p) in &metrics {
         csv.push_str(&format!(
@@ -436,7 +438,7 @@ pub fn run(args: &CompareArgs) -> Result<String, String> {
             p.std_b,
             p.diff,
             p.diff_pct,
-            p.ratio,
+            p.ratio_of_means,
             p.ci95[0],
             p.ci95[1],
             // Undefined when a side does not vary: an empty field, not NaN.

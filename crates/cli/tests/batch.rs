@@ -513,7 +513,7 @@ fn compare_pairs_two_scenarios_over_seeds() {
     // STE against DTE of the same gear sets: the ratio of the p-p means and
     // the correlation over the seeds.
     let ste = compare("paper-baseline", "ste", &["compare", "--static-a"]);
-    let ratio = ste["ratio"].as_f64().unwrap();
+    let ratio = ste["ratio_of_means"].as_f64().unwrap();
     let means = ste["mean_b"].as_f64().unwrap() / ste["mean_a"].as_f64().unwrap();
     assert_eq!(ratio, means);
     assert!(ratio > 1.0, "DTE/STE {ratio}");

@@ -70,7 +70,7 @@ fn the_quick_paper_study_writes_every_figure_and_a_claim_per_row() {
         .take_while(|l| l.starts_with('|'))
         .collect();
     assert_eq!(table.len(), claims.len(), "{md}");
-    let verdicts = ["reproduced", "not reproduced", "opposite"];
+    let verdicts = ["reproduced", "not reproduced", "opposite", "not resolved"];
     for (row, claim) in table.iter().zip(claims) {
         let cells: Vec<&str> = row.split(" | ").collect();
         assert_eq!(
@@ -136,7 +136,9 @@ fn the_quick_paper_study_writes_every_figure_and_a_claim_per_row() {
 }
 
 /// A study of static units: the errors on against the errors off (a perfect
-/// drive's static TE is zero, so "on" is higher by construction).
+/// drive's static TE is zero, so "on" is higher by construction), and a
+/// sweep over the mesh damping, which the static TE does not see (so which
+/// value is lowest no number of seeds can tell).
 fn constructed(out: &Path) -> String {
     let file = out.with_extension("toml");
     std::fs::write(
@@ -173,6 +175,40 @@ a = "errors-off"
 b = "errors-on"
 metric = "lte_pp_rad"
 expect = "lower"
+[[sweep]]
+id = "damping"
+label = "mesh damping ratio (the static TE has none)"
+key = "mesh.damping_ratio"
+values = [0.05, 0.1]
+static = true
+[[claim]]
+id = "undecidable"
+statement = "the static TE is lowest at a mesh damping ratio of 0.05"
+figure = "f1"
+reason = "by construction: the static TE does not depend on damping"
+[[claim.test]]
+kind = "argmin"
+sweep = "damping"
+metric = "lte_pp_rad"
+at = 0.05
+words = "by construction"
+[[claim]]
+id = "undecidable-and-false"
+statement = "errors raise the static TE a millionfold, and it is lowest at a damping of 0.05"
+figure = "f1"
+reason = "a conjunction with a failing member fails"
+[[claim.test]]
+kind = "paired"
+a = "errors-off"
+b = "errors-on"
+metric = "lte_pp_rad"
+expect = "higher"
+margin_pct = 1e8
+[[claim.test]]
+kind = "argmin"
+sweep = "damping"
+metric = "lte_pp_rad"
+at = 0.05
 "#,
             common::ERRORS_ON_OFF
         ),
@@ -201,6 +237,11 @@ fn claims_true_and_false_by_construction_get_their_verdicts() {
     assert_eq!(verdict("true"), "reproduced");
     assert_eq!(verdict("false"), "not_reproduced");
     assert_eq!(verdict("reversed"), "opposite");
+    assert_eq!(verdict("undecidable"), "not_resolved");
+    assert_eq!(verdict("undecidable-and-false"), "not_reproduced");
+    // The paper's words a rule reads end its finding.
+    let md = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
+    assert!(md.contains("; the paper: by construction"), "{md}");
     // A bad study file is refused naming the table and key.
     std::fs::write(
         &file,

@@ -1,8 +1,18 @@
 //! Deciding a claim: each `[[claim.test]]` rule over the paired seeds gives
-//! a verdict with the numbers behind it; the claim is `reproduced` when every
-//! test is, `opposite` when a test finds the other direction and none
-//! agrees, `not resolved` when a test cannot be decided (a unit it reads
-//! has failed runs, or a per cent of a zero mean), else `not reproduced`.
+//! a verdict with the numbers behind it. Every rule has three outcomes its
+//! 95 % intervals can reach and a fourth where they reach none: the claim
+//! holds (`reproduced`), it fails (`not reproduced`), its contrary holds
+//! (`opposite`), or the interval straddles the claim's boundary and the
+//! seeds cannot tell (`not resolved`; also when a unit the test reads has
+//! failed runs, or its rule is undefined on the data). A point estimate
+//! never decides: a sweep's minimum is the claimed value only when every
+//! rival is significantly higher, and it is another only when one is
+//! significantly lower.
+//!
+//! A claim is the conjunction of its tests: `reproduced` when every test
+//! is; when a test fails or finds the contrary the claim does (`opposite`
+//! when a test finds the contrary and none holds, else `not reproduced`);
+//! otherwise it is `not resolved`.
 
 use serde::Serialize;
 
@@ -15,12 +25,13 @@ use crate::compare::{Paired, mean_ci, paired};
 pub enum Verdict {
     /// What the paper says holds, with 95 % confidence.
     Reproduced,
-    /// It cannot be said with 95 % confidence (or the data fail it).
+    /// What the paper says fails, with 95 % confidence.
     NotReproduced,
-    /// The opposite holds, with 95 % confidence.
+    /// The contrary holds, with 95 % confidence.
     Opposite,
-    /// The data cannot decide it: a run it rests on failed, or its rule
-    /// is undefined on them (a per cent of a zero mean).
+    /// The data cannot decide it at 95 %: the interval straddles the
+    /// claim's boundary, a run it rests on failed, or its rule is undefined
+    /// on them (a per cent of a zero mean).
     NotResolved,
 }
 
@@ -35,16 +46,19 @@ impl Verdict {
         }
     }
 
-    /// The verdict of a claim from its tests'.
+    /// The verdict of a claim (the conjunction of its tests) from its
+    /// tests': a test that fails decides it whatever the others' data, one
+    /// that cannot be decided leaves it open unless another fails.
     pub fn of_all(tests: &[Verdict]) -> Verdict {
-        if tests.is_empty() || tests.contains(&Verdict::NotResolved) {
-            Verdict::NotResolved
-        } else if !tests.is_empty() && tests.iter().all(|v| *v == Verdict::Reproduced) {
-            Verdict::Reproduced
-        } else if tests.contains(&Verdict::Opposite) && !tests.contains(&Verdict::Reproduced) {
+        let has = |v| tests.contains(&v);
+        if has(Verdict::Opposite) && !has(Verdict::Reproduced) {
             Verdict::Opposite
-        } else {
+        } else if has(Verdict::Opposite) || has(Verdict::NotReproduced) {
             Verdict::NotReproduced
+        } else if tests.is_empty() || has(Verdict::NotResolved) {
+            Verdict::NotResolved
+        } else {
+            Verdict::Reproduced
         }
     }
 }
@@ -62,6 +76,23 @@ pub struct Outcome {
     pub margin: f64,
     /// The paired statistics behind it (per comparison made).
     pub statistics: Vec<Comparison>,
+    /// A `ratio` rule's decision statistic: the geometric mean of the
+    /// per-seed ratios B / A and its 95 % interval (the statistics' ratio
+    /// of means is another number).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub geometric_mean_ratio: Option<GeometricRatio>,
+}
+
+/// The geometric mean of per-seed ratios over the seeds where both are
+/// positive.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GeometricRatio {
+    /// The geometric mean.
+    pub ratio: f64,
+    /// Its 95 % interval (Student t on the logarithms).
+    pub ci95: [f64; 2],
+    /// Seeds it is taken over.
+    pub n: usize,
 }
 
 /// One paired comparison of a test.
@@ -145,11 +176,10 @@ fn compare(
     Ok(Comparison { what, paired })
 }
 
-/// B - A and its interval in per cent of |A's mean|, so that the direction
-/// reads the same for negative metrics (the LTE's mean).
+/// B - A and its interval in per cent of |A's mean| (so that the direction
+/// reads the same for negative metrics, the LTE's mean).
 fn relative(p: &Paired) -> (f64, [f64; 2]) {
-    let scale = 100.0 / p.mean_a.abs();
-    (p.diff * scale, p.ci95.map(|x| x * scale))
+    (p.diff_pct, p.ci95_pct)
 }
 
 fn describe(c: &Comparison, metric: &str) -> String {
@@ -181,8 +211,17 @@ fn margin(bound: f64, boundary: f64, ci: [f64; 2]) -> f64 {
 
 /// Decides `test` on `data`; an error when the data cannot decide it (a
 /// failed run, a per cent of a zero mean), which the report shows as `not
-/// resolved`.
+/// resolved`. The finding ends with the paper's words the rule reads.
 pub fn decide(test: &TestSpec, data: &dyn Data) -> Result<Outcome, String> {
+    let mut outcome = rule(test, data)?;
+    if let Some(words) = test.words() {
+        outcome.finding = format!("{}; the paper: {words}", outcome.finding);
+    }
+    Ok(outcome)
+}
+
+/// The rule of `test` on `data`.
+fn rule(test: &TestSpec, data: &dyn Data) -> Result<Outcome, String> {
     match test {
         TestSpec::Paired {
             a,
@@ -191,6 +230,7 @@ pub fn decide(test: &TestSpec, data: &dyn Data) -> Result<Outcome, String> {
             metric_b,
             expect,
             margin_pct,
+            ..
         } => {
             let mb = metric_b.as_deref().unwrap_or(metric);
             let what = if mb == metric {
@@ -201,17 +241,33 @@ pub fn decide(test: &TestSpec, data: &dyn Data) -> Result<Outcome, String> {
             let c = compare(what, data, (a, metric), (b, mb))?;
             let (_, [lo, hi]) = relative(&c.paired);
             let m = *margin_pct;
+            // (verdict, the deciding bound, the boundary it is measured from);
+            // an undecided interval is measured from the nearer boundary.
+            let open = |lo: f64, hi: f64, boundary: f64| {
+                let bound = if (lo - boundary).abs() < (hi - boundary).abs() {
+                    lo
+                } else {
+                    hi
+                };
+                (Verdict::NotResolved, boundary, bound)
+            };
             let (verdict, boundary, bound) = match expect {
                 Expect::Higher if lo > m => (Verdict::Reproduced, m, lo),
                 Expect::Higher if hi < 0.0 => (Verdict::Opposite, 0.0, hi),
-                Expect::Higher => (Verdict::NotReproduced, m, lo),
+                Expect::Higher if hi <= m => (Verdict::NotReproduced, m, hi),
+                Expect::Higher => open(lo, hi, m),
                 Expect::Lower if hi < -m => (Verdict::Reproduced, -m, hi),
                 Expect::Lower if lo > 0.0 => (Verdict::Opposite, 0.0, lo),
-                Expect::Lower => (Verdict::NotReproduced, -m, hi),
-                Expect::Same if -m < lo && hi < m => {
-                    (Verdict::Reproduced, m, lo.abs().max(hi.abs()))
+                Expect::Lower if lo >= -m => (Verdict::NotReproduced, -m, lo),
+                Expect::Lower => open(lo, hi, -m),
+                Expect::Same if -m < lo && hi < m && m - hi < lo + m => {
+                    (Verdict::Reproduced, m, hi)
                 }
-                Expect::Same => (Verdict::NotReproduced, m, lo.abs().max(hi.abs())),
+                Expect::Same if -m < lo && hi < m => (Verdict::Reproduced, -m, lo),
+                Expect::Same if lo >= m => (Verdict::NotReproduced, m, lo),
+                Expect::Same if hi <= -m => (Verdict::NotReproduced, -m, hi),
+                Expect::Same if hi >= m => open(lo, hi, m),
+                Expect::Same => open(lo, hi, -m),
             };
             let rule = match expect {
                 Expect::Higher => format!("expected B higher by more than {m} %"),
@@ -223,6 +279,7 @@ pub fn decide(test: &TestSpec, data: &dyn Data) -> Result<Outcome, String> {
                 finding: format!("{} ({rule})", describe(&c, metric)),
                 margin: margin(bound, boundary, [lo, hi]),
                 statistics: vec![c],
+                geometric_mean_ratio: None,
             })
         }
         TestSpec::Ratio {
@@ -230,6 +287,7 @@ pub fn decide(test: &TestSpec, data: &dyn Data) -> Result<Outcome, String> {
             b,
             metric,
             at_least,
+            ..
         } => {
             let c = compare(
                 format!("{metric} of {b} vs {a}"),
@@ -257,8 +315,15 @@ pub fn decide(test: &TestSpec, data: &dyn Data) -> Result<Outcome, String> {
                 (Verdict::Reproduced, at_least.ln(), mean - half)
             } else if ci[1] <= 1.0 {
                 (Verdict::Opposite, 0.0, mean + half)
+            } else if ci[1] < *at_least {
+                (Verdict::NotReproduced, at_least.ln(), mean + half)
             } else {
-                (Verdict::NotReproduced, at_least.ln(), mean - half)
+                // The interval holds the claimed ratio: measured from its
+                // nearer end.
+                let (lo, hi) = (mean - half, mean + half);
+                let target = at_least.ln();
+                let bound = if target - lo < hi - target { lo } else { hi };
+                (Verdict::NotResolved, target, bound)
             };
             Ok(Outcome {
                 verdict,
@@ -272,131 +337,211 @@ pub fn decide(test: &TestSpec, data: &dyn Data) -> Result<Outcome, String> {
                 ),
                 margin: margin(bound, boundary, [mean - half, mean + half]),
                 statistics: vec![c],
+                geometric_mean_ratio: Some(GeometricRatio { ratio, ci95: ci, n }),
             })
         }
-        TestSpec::Argmin { sweep, metric, at } => {
-            let points = data.sweep(sweep);
-            let means: Vec<(String, f64, f64)> = points
-                .iter()
-                .map(|(unit, value)| {
-                    let v = complete(data, unit, metric)?;
-                    Ok((unit.clone(), *value, v.iter().sum::<f64>() / v.len() as f64))
-                })
-                .collect::<Result<_, String>>()?;
-            let (best_unit, best, best_mean) = means
-                .iter()
-                .min_by(|x, y| x.2.total_cmp(&y.2))
-                .cloned()
-                .ok_or_else(|| format!("sweep {sweep}: no successful run"))?;
-            let claimed = points
-                .iter()
-                .find(|(_, v)| v == at)
-                .map(|(u, _)| u.clone())
-                .ok_or_else(|| format!("sweep {sweep}: no value {at}"))?;
-            let list = means
-                .iter()
-                .map(|(_, v, m)| format!("{v}: {}", show(metric, *m)))
-                .collect::<Vec<_>>()
-                .join(", ");
-            if best == *at {
-                // The claimed value against each other one: how sure is the minimum?
-                let mut rivals = Vec::new();
-                for (unit, _) in points.iter().filter(|(_, v)| v != at) {
-                    let c = compare(
-                        format!("{metric} of {unit} vs {claimed}"),
-                        data,
-                        (&claimed, metric),
-                        (unit, metric),
-                    )?;
-                    rivals.push((unit.clone(), c));
-                }
-                let closest = rivals
-                    .iter()
-                    .min_by(|x, y| x.1.paired.ci95[0].total_cmp(&y.1.paired.ci95[0]));
-                let (margin_, note) = match closest {
-                    Some((unit, c)) => (
-                        margin(c.paired.ci95[0], 0.0, c.paired.ci95),
-                        format!(
-                            "; the nearest rival {unit} is {} [{}, {}] above it",
-                            pct(c.paired.diff_pct),
-                            pct(c.paired.ci95_pct[0]),
-                            pct(c.paired.ci95_pct[1])
-                        ),
-                    ),
-                    None => (f64::INFINITY, String::new()),
-                };
-                Ok(Outcome {
-                    verdict: Verdict::Reproduced,
-                    finding: format!("{metric} is lowest at {sweep} = {at} (means: {list}){note}"),
-                    margin: margin_,
-                    statistics: rivals.into_iter().map(|(_, c)| c).collect(),
-                })
-            } else {
-                let c = compare(
-                    format!("{metric} of {claimed} vs {best_unit}"),
-                    data,
-                    (&best_unit, metric),
-                    (&claimed, metric),
-                )?;
-                let finding = format!(
-                    "{metric} is lowest at {sweep} = {best} ({}), not {at}: there it is {} [{}, {}] higher (means: {list})",
-                    show(metric, best_mean),
-                    pct(c.paired.diff_pct),
-                    pct(c.paired.ci95_pct[0]),
-                    pct(c.paired.ci95_pct[1]),
-                );
-                Ok(Outcome {
-                    verdict: Verdict::NotReproduced,
-                    finding,
-                    margin: margin(c.paired.ci95[0], 0.0, c.paired.ci95),
-                    statistics: vec![c],
-                })
-            }
-        }
+        TestSpec::Argmin {
+            sweep, metric, at, ..
+        } => argmin(data, sweep, metric, *at),
         TestSpec::LargestReduction {
             a,
             b,
             metrics,
             expected,
-        } => {
-            let statistics = metrics
-                .iter()
-                .map(|m| compare(format!("{m} of {b} vs {a}"), data, (a, m), (b, m)))
-                .collect::<Result<Vec<_>, _>>()?;
-            let (most, c) = metrics
-                .iter()
-                .zip(&statistics)
-                .min_by(|x, y| x.1.paired.diff_pct.total_cmp(&y.1.paired.diff_pct))
-                .expect("metrics is not empty (checked)");
-            let list = metrics
-                .iter()
-                .zip(&statistics)
-                .map(|(m, c)| format!("{m} {}", pct(c.paired.diff_pct)))
-                .collect::<Vec<_>>()
-                .join(", ");
-            let expected_change = metrics
-                .iter()
-                .zip(&statistics)
-                .find(|(m, _)| *m == expected)
-                .map(|(_, c)| c.paired.diff_pct)
-                .ok_or_else(|| format!("expected {expected:?} is not in metrics"))?;
-            let verdict = if most == expected {
-                Verdict::Reproduced
-            } else {
-                Verdict::NotReproduced
-            };
-            Ok(Outcome {
-                verdict,
-                finding: format!(
-                    "B - A per metric: {list}; the largest reduction is {most} ({}), {expected} {}",
-                    pct(c.paired.diff_pct),
-                    pct(expected_change)
-                ),
-                margin: (expected_change - c.paired.diff_pct).abs(),
-                statistics,
-            })
-        }
+            ..
+        } => largest_reduction(data, (a, b), metrics, expected),
     }
+}
+
+/// Three-way reading of paired intervals against a value: every rival
+/// significantly on the claimed side holds the claim, one significantly on
+/// the other side fails it, anything else leaves it open. `gaps` are the
+/// rivals' intervals of (rival - claimed), in the direction in which a
+/// positive interval supports the claim. Returns the verdict and the margin
+/// of the interval that decides it.
+fn against_rivals(gaps: &[[f64; 2]]) -> (Verdict, f64) {
+    let margin_of = |ci: &[f64; 2], bound: f64| margin(bound, 0.0, *ci);
+    if let Some(ci) = gaps
+        .iter()
+        .filter(|ci| ci[1] < 0.0)
+        .max_by(|x, y| margin_of(x, x[1]).total_cmp(&margin_of(y, y[1])))
+    {
+        return (Verdict::NotReproduced, margin_of(ci, ci[1]));
+    }
+    // The rival nearest to deciding it: the smallest distance of its
+    // lower bound from 0 (below 0 it keeps the claim open).
+    let nearest = gaps
+        .iter()
+        .map(|ci| margin_of(ci, ci[0]))
+        .fold(f64::INFINITY, f64::min);
+    if gaps.iter().all(|ci| ci[0] > 0.0) {
+        (Verdict::Reproduced, nearest)
+    } else {
+        (Verdict::NotResolved, nearest)
+    }
+}
+
+/// A sweep's metric is lowest at `at`: reproduced when every other value is
+/// significantly higher (paired over the seeds), not reproduced when one is
+/// significantly lower, not resolved otherwise: a minimum of the means
+/// whose rivals are within their intervals of it is no minimum the seeds
+/// can vouch for.
+fn argmin(data: &dyn Data, sweep: &str, metric: &str, at: f64) -> Result<Outcome, String> {
+    let points = data.sweep(sweep);
+    let means: Vec<(String, f64, f64)> = points
+        .iter()
+        .map(|(unit, value)| {
+            let v = complete(data, unit, metric)?;
+            Ok((unit.clone(), *value, v.iter().sum::<f64>() / v.len() as f64))
+        })
+        .collect::<Result<_, String>>()?;
+    let claimed = points
+        .iter()
+        .find(|(_, v)| *v == at)
+        .map(|(u, _)| u.clone())
+        .ok_or_else(|| format!("sweep {sweep}: no value {at}"))?;
+    let list = means
+        .iter()
+        .map(|(_, v, m)| format!("{v}: {}", show(metric, *m)))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let rivals = points
+        .iter()
+        .filter(|(_, v)| *v != at)
+        .map(|(unit, value)| {
+            let c = compare(
+                format!("{metric} of {unit} vs {claimed}"),
+                data,
+                (&claimed, metric),
+                (unit, metric),
+            )?;
+            Ok((*value, c))
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    if rivals.is_empty() {
+        return Err(format!("sweep {sweep}: no value besides {at}"));
+    }
+    let gaps: Vec<[f64; 2]> = rivals.iter().map(|(_, c)| relative(&c.paired).1).collect();
+    let (verdict, margin_) = against_rivals(&gaps);
+    let gap = |(value, c): &(f64, Comparison)| {
+        let (d, [lo, hi]) = relative(&c.paired);
+        format!("{sweep} = {value} {} [{}, {}]", pct(d), pct(lo), pct(hi))
+    };
+    let above = gaps.iter().filter(|ci| ci[0] > 0.0).count();
+    let below: Vec<String> = rivals
+        .iter()
+        .zip(&gaps)
+        .filter(|(_, ci)| ci[1] < 0.0)
+        .map(|(r, _)| gap(r))
+        .collect();
+    let nearest = rivals
+        .iter()
+        .zip(&gaps)
+        .min_by(|x, y| x.1[0].total_cmp(&y.1[0]))
+        .map(|(r, _)| gap(r))
+        .expect("rivals is not empty (checked)");
+    let n = rivals.len();
+    let finding = match verdict {
+        Verdict::Reproduced => format!(
+            "{metric} is lowest at {sweep} = {at}: each of the {n} other values is significantly higher, the nearest {nearest} (B - A against {at}; means: {list})"
+        ),
+        Verdict::NotReproduced => format!(
+            "{metric} is significantly lower elsewhere than at {sweep} = {at}: {} (B - A against {at}; means: {list})",
+            below.join(", ")
+        ),
+        _ => format!(
+            "{above} of the {n} other values are significantly higher than at {sweep} = {at} and none significantly lower, so no minimum at 95 %; the nearest is {nearest} (B - A against {at}; means: {list})"
+        ),
+    };
+    Ok(Outcome {
+        verdict,
+        finding,
+        margin: margin_,
+        statistics: rivals.into_iter().map(|(_, c)| c).collect(),
+        geometric_mean_ratio: None,
+    })
+}
+
+/// Metric `expected` falls most from `a` to `b` of `metrics`: each metric's
+/// change per seed in per cent of its mean in A, and the paired interval of
+/// the expected metric's change minus each other's. Reproduced when the
+/// expected metric falls significantly and significantly more than every
+/// other; not reproduced when another falls significantly more, or it rises
+/// significantly; not resolved otherwise.
+fn largest_reduction(
+    data: &dyn Data,
+    (a, b): (&str, &str),
+    metrics: &[String],
+    expected: &str,
+) -> Result<Outcome, String> {
+    let statistics = metrics
+        .iter()
+        .map(|m| compare(format!("{m} of {b} vs {a}"), data, (a, m), (b, m)))
+        .collect::<Result<Vec<_>, _>>()?;
+    // Per seed, each metric's change in per cent of its mean in A.
+    let changes = metrics
+        .iter()
+        .zip(&statistics)
+        .map(|(m, c)| {
+            let (x, y) = (complete(data, a, m)?, complete(data, b, m)?);
+            let scale = 100.0 / c.paired.mean_a.abs();
+            Ok(x.iter().zip(&y).map(|(p, q)| (q - p) * scale).collect())
+        })
+        .collect::<Result<Vec<Vec<f64>>, String>>()?;
+    let e = metrics
+        .iter()
+        .position(|m| m == expected)
+        .ok_or_else(|| format!("expected {expected:?} is not in metrics"))?;
+    let interval = |v: &[f64]| -> Result<[f64; 2], String> {
+        let (mean, _, half) = mean_ci(v).ok_or("no seeds")?;
+        if half.is_finite() {
+            Ok([mean - half, mean + half])
+        } else {
+            Err(format!(
+                "{expected} of {b} vs {a}: fewer than two seeds, so no interval"
+            ))
+        }
+    };
+    // Gaps in the direction that supports the claim: (other - expected).
+    let mut gaps = Vec::new();
+    let mut named = Vec::new();
+    for (i, m) in metrics.iter().enumerate().filter(|(i, _)| *i != e) {
+        let d: Vec<f64> = changes[i]
+            .iter()
+            .zip(&changes[e])
+            .map(|(o, x)| o - x)
+            .collect();
+        let ci = interval(&d)?;
+        named.push((m, d.iter().sum::<f64>() / d.len() as f64, ci));
+        gaps.push(ci);
+    }
+    let own = relative(&statistics[e].paired);
+    // Its own fall: (0 - change) > 0 supports the claim.
+    gaps.push([-own.1[1], -own.1[0]]);
+    let (verdict, margin_) = against_rivals(&gaps);
+    let list = metrics
+        .iter()
+        .zip(&statistics)
+        .map(|(m, c)| {
+            let (d, [lo, hi]) = relative(&c.paired);
+            format!("{m} {} [{}, {}]", pct(d), pct(lo), pct(hi))
+        })
+        .collect::<Vec<_>>()
+        .join(", ");
+    let beyond = named
+        .iter()
+        .map(|(m, d, ci)| format!("{m} {} [{}, {}]", pct(*d), pct(ci[0]), pct(ci[1])))
+        .collect::<Vec<_>>()
+        .join(", ");
+    Ok(Outcome {
+        verdict,
+        finding: format!(
+            "B - A per metric: {list}; each other metric's change minus {expected}'s (positive: {expected} fell more): {beyond}"
+        ),
+        margin: margin_,
+        statistics,
+        geometric_mean_ratio: None,
+    })
 }
 
 #[cfg(test)]
@@ -445,6 +590,7 @@ mod tests {
             metric_b: None,
             expect,
             margin_pct,
+            words: None,
         }
     }
 
@@ -470,12 +616,18 @@ mod tests {
                 .verdict,
             Verdict::Reproduced
         );
-        assert_eq!(
-            decide(&paired_test(Expect::Higher, 0.0), &same)
-                .unwrap()
-                .verdict,
-            Verdict::NotReproduced
-        );
+        // ... and whether it is higher the seeds cannot tell: the interval
+        // holds 0 (a point estimate of +0.2 % decides nothing).
+        let open = |e, m| decide(&paired_test(e, m), &same).unwrap().verdict;
+        assert_eq!(open(Expect::Higher, 0.0), Verdict::NotResolved);
+        assert_eq!(open(Expect::Lower, 0.0), Verdict::NotResolved);
+        // Within 5 % but not within 0.1 %, whose boundary the interval crosses.
+        assert_eq!(open(Expect::Same, 0.1), Verdict::NotResolved);
+        // Decisively not lower by 5 %: the interval lies above -5 %.
+        assert_eq!(open(Expect::Lower, 5.0), Verdict::NotReproduced);
+        // Higher by about 100 %: whether by more than 100 % is open.
+        let d = decide(&paired_test(Expect::Higher, 100.0), &data).unwrap();
+        assert_eq!(d.verdict, Verdict::NotResolved, "{}", d.finding);
     }
 
     #[test]
@@ -488,6 +640,7 @@ mod tests {
             b: "b".into(),
             metric: "lte_pp_rad".into(),
             at_least,
+            words: None,
         };
         assert_eq!(
             decide(&ratio(10.0), &data).unwrap().verdict,
@@ -502,6 +655,11 @@ mod tests {
             decide(&ratio(10.0), &flipped).unwrap().verdict,
             Verdict::Opposite
         );
+        // Ratios of 20, 20.5 and 19.75: the interval holds 20.
+        assert_eq!(
+            decide(&ratio(20.0), &data).unwrap().verdict,
+            Verdict::NotResolved
+        );
         // A minimum at 2, clearly: reproduced at 2, not at 3.
         let sweep = table(&[
             ("s[1]", &[3.0, 3.1, 2.9]),
@@ -512,6 +670,7 @@ mod tests {
             sweep: "s".into(),
             metric: "lte_pp_rad".into(),
             at,
+            words: None,
         };
         assert_eq!(
             decide(&argmin(2.0), &sweep).unwrap().verdict,
@@ -519,14 +678,85 @@ mod tests {
         );
         let miss = decide(&argmin(3.0), &sweep).unwrap();
         assert_eq!(miss.verdict, Verdict::NotReproduced);
-        assert!(miss.finding.contains("lowest at s = 2"), "{}", miss.finding);
+        assert!(
+            miss.finding
+                .contains("significantly lower elsewhere than at s = 3: s = 2 -49.2 %"),
+            "{}",
+            miss.finding
+        );
+        // The lowest mean at 2, but 1 within the seeds' noise of it: no
+        // value the seeds can call the minimum, and 2 is not beaten either.
+        let close = table(&[
+            ("s[1]", &[1.1, 0.95, 1.2]),
+            ("s[2]", &[1.0, 1.0, 1.1]),
+            ("s[3]", &[2.0, 2.2, 1.9]),
+        ]);
+        let open = decide(&argmin(2.0), &close).unwrap();
+        assert_eq!(open.verdict, Verdict::NotResolved, "{}", open.finding);
+        assert!(
+            open.finding.contains("1 of the 2 other values"),
+            "{}",
+            open.finding
+        );
+        assert_eq!(
+            decide(&argmin(1.0), &close).unwrap().verdict,
+            Verdict::NotResolved
+        );
+        // 3 is significantly above 2 (and 1): not the minimum.
+        assert_eq!(
+            decide(&argmin(3.0), &close).unwrap().verdict,
+            Verdict::NotReproduced
+        );
         use Verdict::*;
         assert_eq!(Verdict::of_all(&[Reproduced, Reproduced]), Reproduced);
         assert_eq!(Verdict::of_all(&[Reproduced, Opposite]), NotReproduced);
         assert_eq!(Verdict::of_all(&[NotReproduced, Opposite]), Opposite);
         assert_eq!(Verdict::of_all(&[]), NotResolved);
         assert_eq!(Verdict::of_all(&[Reproduced, NotResolved]), NotResolved);
-        assert_eq!(Verdict::of_all(&[Opposite, NotResolved]), NotResolved);
+        // A conjunction with a failing member fails, whatever the others.
+        assert_eq!(
+            Verdict::of_all(&[NotReproduced, NotResolved]),
+            NotReproduced
+        );
+        assert_eq!(Verdict::of_all(&[Opposite, NotResolved]), Opposite);
+    }
+
+    fn two_metrics(a: [&[f64]; 2], b: [&[f64]; 2]) -> Table {
+        let mut t = BTreeMap::new();
+        for (unit, values) in [("a", a), ("b", b)] {
+            for (metric, v) in ["x", "y"].iter().zip(values) {
+                t.insert(
+                    (unit.to_string(), metric.to_string()),
+                    v.iter().map(|x| Some(*x)).collect(),
+                );
+            }
+        }
+        Table(t, Vec::new())
+    }
+
+    #[test]
+    fn the_largest_reduction_is_decided_on_paired_changes() {
+        let largest = |expected: &str| TestSpec::LargestReduction {
+            a: "a".into(),
+            b: "b".into(),
+            metrics: vec!["x".into(), "y".into()],
+            expected: expected.into(),
+            words: None,
+        };
+        let a: &[f64] = &[1.0, 1.1, 0.9, 1.0];
+        // x falls by about half, y by about a tenth.
+        let clear = two_metrics([a, a], [&[0.5, 0.56, 0.44, 0.5], &[0.9, 1.0, 0.8, 0.9]]);
+        let v = |t: &Table, e: &str| decide(&largest(e), t).unwrap().verdict;
+        assert_eq!(v(&clear, "x"), Verdict::Reproduced);
+        assert_eq!(v(&clear, "y"), Verdict::NotReproduced);
+        // Both fall by about a half: which falls more the seeds cannot tell.
+        let tie = two_metrics([a, a], [&[0.5, 0.56, 0.44, 0.5], &[0.52, 0.53, 0.46, 0.49]]);
+        assert_eq!(v(&tie, "x"), Verdict::NotResolved);
+        assert_eq!(v(&tie, "y"), Verdict::NotResolved);
+        // x rises, y rises more: rising is no reduction, however much more
+        // the other rises.
+        let rise = two_metrics([a, a], [&[1.5, 1.6, 1.4, 1.5], &[2.0, 2.2, 1.8, 2.0]]);
+        assert_eq!(v(&rise, "x"), Verdict::NotReproduced);
     }
 
     /// A failed run, a NaN or a zero mean leaves a test undecided (the
@@ -551,6 +781,7 @@ mod tests {
             b: "b".into(),
             metrics: vec!["lte_pp_rad".into()],
             expected: "lte_pp_rad".into(),
+            words: None,
         };
         for test in [&higher, &largest] {
             let e = decide(test, &zero).unwrap_err();

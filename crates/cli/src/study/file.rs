@@ -225,12 +225,16 @@ pub enum Expect {
     Same,
 }
 
-/// A rule over the paired seeds.
+/// A rule over the paired seeds. Each reads a claim's words as a region of
+/// the paired 95 % interval: inside it, `reproduced`; beyond the claim's
+/// boundary, `not reproduced` (or `opposite` on the contrary's side); across
+/// the boundary, `not resolved` ([`crate::study::claims`]). `words` quotes
+/// the paper's phrase the rule's threshold reads, for the report.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum TestSpec {
-    /// B - A over the seeds: reproduced when the interval is where `expect`
-    /// says, opposite when it is on the other side of zero.
+    /// B - A over the seeds against `margin_pct` of |A's mean| in the
+    /// direction `expect` says; the contrary is the other side of zero.
     Paired {
         /// Unit A.
         a: String,
@@ -246,9 +250,12 @@ pub enum TestSpec {
         /// Per cent of A's mean the interval must clear (or stay inside).
         #[serde(default)]
         margin_pct: f64,
+        /// The paper's words the rule reads.
+        #[serde(default)]
+        words: Option<String>,
     },
-    /// B / A over the seeds (geometric mean of the ratios): reproduced when
-    /// its interval lies above `at_least`, opposite when below 1.
+    /// B / A over the seeds (geometric mean of the ratios) against
+    /// `at_least`; the contrary is a ratio below 1.
     Ratio {
         /// Unit A.
         a: String,
@@ -258,10 +265,12 @@ pub enum TestSpec {
         metric: String,
         /// The ratio claimed.
         at_least: f64,
+        /// The paper's words the rule reads.
+        #[serde(default)]
+        words: Option<String>,
     },
-    /// The sweep's value with the lowest mean metric: reproduced when it is
-    /// `at` and no other value's paired difference to it is significant the
-    /// other way.
+    /// The sweep's metric is lowest at `at`: every other value significantly
+    /// higher (paired); one significantly lower fails it.
     Argmin {
         /// The sweep.
         sweep: String,
@@ -269,8 +278,13 @@ pub enum TestSpec {
         metric: String,
         /// The value claimed best.
         at: f64,
+        /// The paper's words the rule reads.
+        #[serde(default)]
+        words: Option<String>,
     },
-    /// Of `metrics`, the one B lowers most relative to A is `expected`.
+    /// Of `metrics`, B lowers `expected` most relative to A: it falls
+    /// significantly, and significantly more than each other (paired
+    /// changes in per cent of A's means).
     LargestReduction {
         /// Unit A.
         a: String,
@@ -280,7 +294,22 @@ pub enum TestSpec {
         metrics: Vec<String>,
         /// The one claimed to fall most.
         expected: String,
+        /// The paper's words the rule reads.
+        #[serde(default)]
+        words: Option<String>,
     },
+}
+
+impl TestSpec {
+    /// The paper's words the rule reads, if the study file gives them.
+    pub fn words(&self) -> Option<&str> {
+        match self {
+            TestSpec::Paired { words, .. }
+            | TestSpec::Ratio { words, .. }
+            | TestSpec::Argmin { words, .. }
+            | TestSpec::LargestReduction { words, .. } => words.as_deref(),
+        }
+    }
 }
 
 /// A search for the design `spurdyn optimize` would find, run over the
@@ -579,6 +608,7 @@ impl StudyFile {
                         b,
                         metric: m,
                         at_least,
+                        ..
                     } => {
                         unit(&at, a)?;
                         unit(&at, b)?;
@@ -591,6 +621,7 @@ impl StudyFile {
                         sweep,
                         metric: m,
                         at: value,
+                        ..
                     } => {
                         metric(&at, m)?;
                         let s = self.sweeps.iter().find(|s| &s.id == sweep);
@@ -601,6 +632,11 @@ impl StudyFile {
                                     "{at}: sweep {sweep} has no value {value} (at)"
                                 ));
                             }
+                            Some(s) if s.values.len() < 2 => {
+                                return Err(format!(
+                                    "{at}: sweep {sweep} has one value, so nothing to be lowest against"
+                                ));
+                            }
                             _ => {}
                         }
                     }
@@ -609,6 +645,7 @@ impl StudyFile {
                         b,
                         metrics,
                         expected,
+                        ..
                     } => {
                         unit(&at, a)?;
                         unit(&at, b)?;

@@ -438,7 +438,7 @@ fn markdown(r: &Report, plan: &Plan) -> String {
         md.push_str("\n\n");
     }
     md.push_str(&format!(
-        "{} runs: {} units over {} gear sets (error seeds {}-{}), {} s each, dynamic units with the {} integrator; {} failed. Every number below comes from these runs; intervals are 95 % Student-t intervals of the mean paired difference over the seeds.\n\n",
+        "{} runs: {} units over {} gear sets (error seeds {}-{}), {} s each, dynamic units with the {} integrator; {} failed. Every number below comes from these runs; intervals are 95 % Student-t intervals of the mean paired difference over the seeds. A claim is reproduced when its intervals lie where the paper's words (quoted after each finding) put them, not reproduced when they lie beyond that boundary, opposite when they show the contrary, and not resolved when they straddle it: the seeds cannot tell.\n\n",
         r.runs,
         plan.units.len(),
         r.seeds.len(),
