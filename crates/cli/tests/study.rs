@@ -63,6 +63,14 @@ fn the_quick_paper_study_writes_every_figure_and_a_claim_per_row() {
     let claims = report["claims"].as_array().unwrap();
     assert_eq!(claims.len(), study["claim"].as_array().unwrap().len());
     let md = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
+    // A quick study says so, before any number.
+    assert_eq!(report["quick"], true);
+    let warning = md.find("A quick study (`--quick`): 4 gear sets, 3 s runs");
+    assert!(
+        warning.is_some_and(|w| md.find(" runs: ").is_some_and(|r| w < r)),
+        "{md}"
+    );
+    assert!(md.contains("Its verdicts are indicative only"), "{md}");
     let table: Vec<&str> = md
         .lines()
         .skip_while(|l| !l.starts_with("| claim |"))
@@ -242,6 +250,30 @@ fn claims_true_and_false_by_construction_get_their_verdicts() {
     // The paper's words a rule reads end its finding.
     let md = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
     assert!(md.contains("; the paper: by construction"), "{md}");
+    // A full run is no quick study, and a file cannot claim to be one.
+    assert_eq!(report["quick"], false);
+    assert!(!md.contains("A quick study"), "{md}");
+    let quick_file = out.with_extension("quick.toml");
+    std::fs::write(
+        &quick_file,
+        format!(
+            "quick_run = true\n{}",
+            std::fs::read_to_string(&file).unwrap()
+        ),
+    )
+    .unwrap();
+    let o = spurdyn(&[
+        "study",
+        quick_file.to_str().unwrap(),
+        "--out",
+        out.join("q").to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("quick_run is set by --quick"),
+        "{}",
+        stderr(&o)
+    );
     // A bad study file is refused naming the table and key.
     std::fs::write(
         &file,

@@ -31,6 +31,10 @@ pub struct StudyFile {
     pub t_end_s: f64,
     /// What `--quick` changes.
     pub quick: Quick,
+    /// Set by `--quick` on the study as run (never by a file), so that its
+    /// report says its verdicts are indicative.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub quick_run: bool,
     /// Single units.
     #[serde(default, rename = "case")]
     pub cases: Vec<CaseSpec>,
@@ -370,6 +374,11 @@ impl StudyFile {
     /// Parses and checks a study file; errors name the table and key.
     pub fn parse(text: &str, origin: &str) -> Result<Self, String> {
         let study: Self = toml::from_str(text).map_err(|e| format!("{origin}: {e}"))?;
+        if study.quick_run {
+            return Err(format!(
+                "{origin}: quick_run is set by --quick on the study as run, not by a study file"
+            ));
+        }
         study.check().map_err(|e| format!("{origin}: {e}"))?;
         study
             .quick()
@@ -404,6 +413,7 @@ impl StudyFile {
         Self {
             seeds: self.quick.seeds,
             t_end_s: self.quick.t_end_s,
+            quick_run: true,
             cases: self.cases.iter().filter(|c| c.quick).cloned().collect(),
             sweeps,
             variants: self.variants.iter().filter(|v| v.quick).cloned().collect(),

@@ -226,6 +226,9 @@ pub struct Report {
     pub t_end_s: f64,
     /// Integrator of the dynamic units.
     pub integrator: String,
+    /// A `--quick` run: fewer gear sets, shorter runs, fewer units; its
+    /// verdicts are indicative.
+    pub quick: bool,
     /// Runs made.
     pub runs: usize,
     /// Runs that failed.
@@ -390,6 +393,7 @@ pub fn write(
         seeds: plan.seeds.clone(),
         t_end_s: plan.study.t_end_s,
         integrator: manifest.integrator.clone(),
+        quick: plan.study.quick_run,
         runs: results.rows.len(),
         failed,
         claims: claims_of(results),
@@ -436,6 +440,13 @@ fn markdown(r: &Report, plan: &Plan) -> String {
     if !plan.study.description.is_empty() {
         md.push_str(plan.study.description.trim());
         md.push_str("\n\n");
+    }
+    if r.quick {
+        md.push_str(&format!(
+            "**A quick study (`--quick`): {} gear sets, {} s runs and a subset of the units. Its verdicts are indicative only, not the evidence of the full study (the same command without `--quick`).**\n\n",
+            r.seeds.len(),
+            r.t_end_s
+        ));
     }
     md.push_str(&format!(
         "{} runs: {} units over {} gear sets (error seeds {}-{}), {} s each, dynamic units with the {} integrator; {} failed. Every number below comes from these runs; intervals are 95 % Student-t intervals of the mean paired difference over the seeds. A claim is reproduced when its intervals lie where the paper's words (quoted after each finding) put them, not reproduced when they lie beyond that boundary, opposite when they show the contrary, and not resolved when they straddle it: the seeds cannot tell.\n\n",
